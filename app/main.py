@@ -1,0 +1,79 @@
+"""create_app(settings): the FastAPI application and its one error shape."""
+
+from __future__ import annotations
+
+import logging
+from collections.abc import AsyncIterator
+from contextlib import asynccontextmanager
+
+from fastapi import FastAPI, Request
+from fastapi.exceptions import RequestValidationError
+from fastapi.responses import JSONResponse
+
+from app import __version__
+from app.config import Settings, get_settings
+from app.errors import NotFound, PlanError, ServiceUnavailable
+from app.web import pages
+from app.web.api import assess, ballistic, drift, health, motors, plans, window, wind
+from app.web.errors import error_body, field_errors_from_pydantic
+from app.web.runner import Busy, SimulationRunner, TimedOut
+
+log = logging.getLogger("rso_planner")
+
+
+def _install_error_handlers(app: FastAPI) -> None:
+    @app.exception_handler(RequestValidationError)
+    async def _invalid(_request: Request, exc: RequestValidationError) -> JSONResponse:
+        return JSONResponse(error_body(field_errors_from_pydantic(exc.errors())), 422)
+
+    @app.exception_handler(PlanError)
+    async def _plan(_request: Request, exc: PlanError) -> JSONResponse:
+        return JSONResponse(error_body(exc.errors), 422)
+
+    @app.exception_handler(NotFound)
+    async def _not_found(_request: Request, exc: NotFound) -> JSONResponse:
+        return JSONResponse({"errors": [{"field": "id", "message": str(exc)}]}, 404)
+
+    @app.exception_handler(Busy)
+    async def _busy(_request: Request, exc: Busy) -> JSONResponse:
+        body = {"errors": [{"field": "server", "message": f"busy ({exc}); try again"}]}
+        return JSONResponse(body, 503, headers={"Retry-After": "2"})
+
+    @app.exception_handler(TimedOut)
+    async def _timeout(_request: Request, exc: TimedOut) -> JSONResponse:
+        return JSONResponse({"errors": [{"field": "server", "message": str(exc)}]}, 504)
+
+    @app.exception_handler(ServiceUnavailable)
+    async def _unavailable(_request: Request, exc: ServiceUnavailable) -> JSONResponse:
+        return JSONResponse({"errors": [{"field": "service", "message": str(exc)}]}, 503)
+
+    @app.exception_handler(Exception)
+    async def _unexpected(_request: Request, exc: Exception) -> JSONResponse:
+        # Never a stack trace to the client; the log has it for the operator.
+        log.exception("unexpected error", exc_info=exc)
+        body = {"errors": [{"field": "server", "message": "internal error (see server log)"}]}
+        return JSONResponse(body, 500)
+
+
+def create_app(settings: Settings | None = None) -> FastAPI:
+    """Build the app. With no argument the settings come from ``RSO_*`` variables."""
+    settings = settings or get_settings()
+    runner = SimulationRunner(settings.workers, settings.queue_size, settings.request_timeout_s)
+
+    @asynccontextmanager
+    async def lifespan(_app: FastAPI) -> AsyncIterator[None]:
+        yield
+        runner.shutdown()
+
+    app = FastAPI(
+        title="RSO Planner",
+        version=__version__,
+        description="Wind drift, ballistic zones and launch / no-launch rules for HPR flights.",
+        lifespan=lifespan,
+    )
+    app.state.settings = settings
+    app.state.runner = runner
+    _install_error_handlers(app)
+    for module in (health, drift, ballistic, motors, assess, wind, window, plans, pages):
+        app.include_router(module.router)
+    return app

@@ -1,0 +1,1 @@
+"""Pydantic models of the API contract (../shared/spec/API.md): the plan in, the answers out."""

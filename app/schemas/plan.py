@@ -1,0 +1,255 @@
+"""The plan: one JSON document in (../shared/spec/API.md). Field names are a contract.
+
+Every quantity carries its SI unit in its name, except the wind profile, which declares its
+units once. Models are strict (a string where a number goes is an error, not a conversion),
+reject unknown keys (a misspelt key must not fall back silently to a default) and reject
+NaN and infinities.
+"""
+
+from __future__ import annotations
+
+from datetime import datetime
+from typing import Annotated, Any, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, model_validator
+
+# JSON has no datetime type: a launch time arrives as an ISO 8601 string, so datetimes are
+# the one place where strict mode is relaxed.
+IsoDatetime = Annotated[datetime, Field(strict=False)]
+
+
+class StrictModel(BaseModel):
+    model_config = ConfigDict(strict=True, extra="forbid", allow_inf_nan=False)
+
+
+class Site(StrictModel):
+    name: str = Field(default="Launch site", min_length=1, max_length=200)
+    lat: float | None = Field(default=None, ge=-90, le=90, description="degrees north")
+    lon: float | None = Field(default=None, ge=-180, le=180, description="degrees east")
+    elevation_m: float = Field(default=0.0, ge=-500, le=9000, description="AMSL")
+    distance_to_nearest_dwelling_m: float | None = Field(default=None, gt=0)
+    min_dimension_m: float | None = Field(default=None, gt=0, description="smallest site size")
+
+    @model_validator(mode="after")
+    def _lat_lon_together(self) -> Site:
+        if (self.lat is None) != (self.lon is None):
+            missing = "lon" if self.lon is None else "lat"
+            raise ValueError(f"{missing}: missing (lat and lon go together)")
+        return self
+
+    @property
+    def has_coordinates(self) -> bool:
+        return self.lat is not None and self.lon is not None
+
+
+class Parachute(StrictModel):
+    """One of four ways (API.md): size and Cd, drag area, descent rate, sea-level rate."""
+
+    diameter_m: float | None = Field(default=None, ge=0)
+    cd: float | None = Field(default=None, ge=0)
+    cd_area_m2: float | None = Field(default=None, ge=0)
+    descent_rate_ms: float | None = Field(default=None, gt=0)
+    sea_level_descent_rate_ms: float | None = Field(default=None, gt=0)
+
+    @model_validator(mode="after")
+    def _exactly_one_way(self) -> Parachute:
+        sized = self.diameter_m is not None or self.cd is not None
+        ways = [
+            sized,
+            self.cd_area_m2 is not None,
+            self.descent_rate_ms is not None,
+            self.sea_level_descent_rate_ms is not None,
+        ]
+        if sum(ways) == 0:
+            raise ValueError(
+                "give the parachute one way: diameter_m and cd, cd_area_m2, descent_rate_ms "
+                "or sea_level_descent_rate_ms"
+            )
+        if sum(ways) > 1:
+            raise ValueError("give the parachute only one way (size and cd, drag area or rate)")
+        if sized and (self.diameter_m is None or self.cd is None):
+            missing = "cd" if self.cd is None else "diameter_m"
+            raise ValueError(f"{missing}: missing (diameter_m and cd go together)")
+        return self
+
+    @property
+    def way(self) -> Literal["size", "cd_area", "rate", "sea_level_rate"]:
+        if self.cd_area_m2 is not None:
+            return "cd_area"
+        if self.descent_rate_ms is not None:
+            return "rate"
+        if self.sea_level_descent_rate_ms is not None:
+            return "sea_level_rate"
+        return "size"
+
+
+class Rocket(StrictModel):
+    name: str | None = Field(default=None, max_length=200)
+    dry_mass_kg: float = Field(gt=0, le=10_000, description="everything but the propellant")
+    body_diameter_m: float = Field(gt=0, le=5)
+    body_length_m: float = Field(gt=0, le=50)
+    fin_area_m2: float = Field(default=0.0, ge=0, le=10, description="area of one fin")
+    drogue: Parachute | None = None
+    main: Parachute | None = None
+    drag_coefficient: float = Field(
+        default=0.5, ge=0, le=10, description="body Cd on the body cross-section (ballistic)"
+    )
+    drag_curve: list[tuple[float, float]] | None = Field(
+        default=None, min_length=1, description="[[mach, cd], ...] for the ballistic model"
+    )
+
+    @model_validator(mode="after")
+    def _drag_curve_ok(self) -> Rocket:
+        if self.drag_curve is not None:
+            machs = [m for m, _ in self.drag_curve]
+            if any(m < 0 for m in machs) or any(cd < 0 for _, cd in self.drag_curve):
+                raise ValueError("drag_curve: Mach numbers and Cd must be >= 0")
+            if any(b <= a for a, b in zip(machs, machs[1:], strict=False)):
+                raise ValueError("drag_curve: Mach numbers must increase")
+        return self
+
+
+class Flight(StrictModel):
+    apogee_m_agl: float = Field(gt=0, le=150_000)
+    main_deploy_m_agl: float | None = Field(
+        default=None, ge=0, description="main deployment altitude AGL; default: at apogee"
+    )
+    launch_angle_deg: float = Field(default=0.0, ge=0, le=90, description="from vertical")
+    launch_azimuth_deg: float = Field(default=0.0, ge=0, le=360, description="rail leans to")
+    burnout_velocity_ms: float | None = Field(default=None, gt=0)
+    time_to_apogee_s: float | None = Field(default=None, gt=0)
+    rail_length_m: float | None = Field(default=None, gt=0, le=100)
+    rail_exit_velocity_ms: float | None = Field(default=None, gt=0)
+    surface_wind_ms: float | None = Field(default=None, ge=0, le=100)
+    apogee_offset_east_m: float = 0.0
+    apogee_offset_north_m: float = 0.0
+    launch_time: IsoDatetime | None = None
+
+    @model_validator(mode="after")
+    def _deploy_below_apogee(self) -> Flight:
+        if self.main_deploy_m_agl is not None and self.main_deploy_m_agl > self.apogee_m_agl:
+            raise ValueError(
+                f"main_deploy_m_agl: {self.main_deploy_m_agl:g} m is above the apogee "
+                f"apogee_m_agl {self.apogee_m_agl:g} m"
+            )
+        return self
+
+
+class WindLevel(StrictModel):
+    altitude: float = Field(ge=-1_000, le=200_000, description="AMSL, in the profile's unit")
+    direction_deg: float = Field(ge=0, le=360, description="degrees true")
+    speed: float = Field(ge=0, le=1_000, description="in the profile's speed unit")
+    variable: bool = False
+    sigma_speed: float | None = Field(
+        default=None, ge=0, description="this level's speed error (CSV profiles), speed unit"
+    )
+    temperature_c: float | None = Field(default=None, ge=-120, le=70)
+
+
+class WindExtension(StrictModel):
+    """Overrides of the extension above the data top (MODEL.md section 4)."""
+
+    enabled: bool = True
+    peak_altitude_m: float = Field(default=12_192.0, gt=0)
+    peak_speed_ms: float | None = Field(default=None, ge=0)
+    zero_altitude_m: float = Field(default=18_288.0, gt=0)
+
+    @model_validator(mode="after")
+    def _ordered(self) -> WindExtension:
+        if self.zero_altitude_m <= self.peak_altitude_m:
+            raise ValueError("zero_altitude_m: must be above peak_altitude_m")
+        return self
+
+
+class Wind(StrictModel):
+    altitude_unit: Literal["ft", "m"] = "ft"
+    speed_unit: Literal["kt", "mph", "ms", "kmh"] = "kt"
+    direction: Literal["from", "toward"] = "from"
+    source: str | None = Field(default=None, max_length=500)
+    station: str | None = Field(default=None, max_length=100)
+    valid_from: IsoDatetime | None = None
+    valid_to: IsoDatetime | None = None
+    levels: list[WindLevel] = Field(min_length=1, max_length=2_000)
+    extension: WindExtension | None = None
+
+    @model_validator(mode="after")
+    def _levels_ok(self) -> Wind:
+        seen: set[float] = set()
+        for level in self.levels:
+            if level.altitude in seen:
+                raise ValueError(f"levels: altitude {level.altitude:g} is given twice")
+            seen.add(level.altitude)
+        if self.valid_from and self.valid_to and self.valid_to <= self.valid_from:
+            raise ValueError("valid_to: must be after valid_from")
+        return self
+
+
+class Atmosphere(StrictModel):
+    rho0_kgm3: float = Field(default=1.225, gt=0, le=100)
+    t0_k: float = Field(default=288.15, gt=0, le=1_000, description="sea-level temperature")
+    site_temperature_c: float | None = Field(
+        default=None, ge=-90, le=60, description="launch-site temperature; sets t0_k"
+    )
+    lapse_k_per_m: float = Field(default=0.008, ge=0, le=0.0342)
+    r_j_per_kgk: float = Field(default=287.05, gt=0, le=10_000)
+    g_ms2: float = Field(default=9.80665, gt=0, le=100)
+    tropopause_m: float = Field(default=11_000.0, gt=0, le=50_000)
+
+
+class Simulation(StrictModel):
+    samples: int = Field(default=2_000, ge=1, le=10_000_000, description="API cap: settings")
+    seed: int = Field(default=1, ge=0, le=2**63 - 1)
+    layer_m: float = Field(default=30.48, ge=3.048, le=304.8, description="10 to 1,000 ft")
+    error_model: Literal["correlated", "layer"] = "correlated"
+    correlation_length_m: float = Field(default=1_000.0, gt=0, le=100_000)
+    k_random: float = Field(default=1.0, ge=0, le=100)
+    k_variability: float = Field(default=1.0, ge=0, le=100)
+
+
+class Zones(StrictModel):
+    green_probability: float = Field(default=0.997, gt=0, lt=1)
+    green_margin_m: float = Field(default=0.0, ge=0, le=100_000)
+    green_margin_percent: float = Field(default=0.0, ge=0, le=1_000)
+    feature_distance_m: float = Field(
+        default=0.0, ge=0, le=100_000, description="a sample this near a feature counts as in it"
+    )
+
+
+class Motor(StrictModel):
+    eng: str | None = Field(default=None, max_length=1_000_000, description="RASP .eng text")
+    motor_id: str | None = Field(default=None, max_length=100, description="an uploaded motor")
+    designation: str | None = Field(default=None, max_length=100)
+
+    @model_validator(mode="after")
+    def _one_source(self) -> Motor:
+        if (self.eng is None) == (self.motor_id is None):
+            raise ValueError("eng: give the motor as eng text or as the motor_id of an upload, not both")
+        return self
+
+
+class Ballistic(StrictModel):
+    method: Literal["paper", "numeric"] | None = None
+    angles_deg: list[Annotated[float, Field(ge=0, le=90)]] | None = Field(
+        default=None, min_length=1, max_length=181
+    )
+
+
+class Plan(StrictModel):
+    site: Site = Field(default_factory=Site)
+    rocket: Rocket
+    flight: Flight
+    wind: Wind | None = None
+    atmosphere: Atmosphere = Field(default_factory=Atmosphere)
+    simulation: Simulation = Field(default_factory=Simulation)
+    zones: Zones = Field(default_factory=Zones)
+    motor: Motor | None = None
+    ballistic: Ballistic | None = None
+    features: dict[str, Any] | None = Field(
+        default=None, description="GeoJSON FeatureCollection of site features"
+    )
+
+    @model_validator(mode="after")
+    def _main_needs_deploy(self) -> Plan:
+        if self.rocket.main is not None and self.flight.main_deploy_m_agl is None:
+            raise ValueError("flight.main_deploy_m_agl: needed when rocket.main is given")
+        return self

@@ -1,0 +1,31 @@
+"""``rsoplan serve``: uvicorn with the settings from the environment and the command line."""
+
+from __future__ import annotations
+
+import logging
+
+import uvicorn
+
+from app.config import get_settings
+from app.main import create_app
+
+log = logging.getLogger("rso_planner")
+
+
+def serve(host: str | None = None, port: int | None = None, db_path: str | None = None) -> None:
+    overrides: dict[str, object] = {}
+    if host is not None:
+        overrides["host"] = host
+    if port is not None:
+        overrides["port"] = port
+    if db_path is not None:
+        overrides["db_path"] = db_path
+    settings = get_settings(**overrides)
+    logging.basicConfig(level=logging.INFO, format="%(asctime)s %(levelname)s %(message)s")
+    log.info(
+        "RSO Planner listening on http://%s:%d, database %s",
+        settings.host,
+        settings.port,
+        settings.db_path.resolve(),
+    )
+    uvicorn.run(create_app(settings), host=settings.host, port=settings.port, log_level="info")

@@ -1,0 +1,35 @@
+"""FastAPI dependencies: the settings and the runner live on ``app.state`` (built per app)."""
+
+from __future__ import annotations
+
+from typing import Annotated
+
+from fastapi import Depends, Request
+
+from app.config import Settings
+from app.errors import PlanError
+from app.schemas.plan import Plan
+from app.web.runner import SimulationRunner
+
+
+def get_settings_dep(request: Request) -> Settings:
+    settings: Settings = request.app.state.settings
+    return settings
+
+
+def get_runner(request: Request) -> SimulationRunner:
+    runner: SimulationRunner = request.app.state.runner
+    return runner
+
+
+SettingsDep = Annotated[Settings, Depends(get_settings_dep)]
+RunnerDep = Annotated[SimulationRunner, Depends(get_runner)]
+
+
+def check_sample_cap(plan: Plan, settings: Settings) -> None:
+    """The API caps Monte Carlo samples (the CLI may allow more)."""
+    if plan.simulation.samples > settings.max_samples:
+        raise PlanError.single(
+            "simulation.samples",
+            f"{plan.simulation.samples} is above this server's limit of {settings.max_samples}",
+        )

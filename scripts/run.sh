@@ -1,0 +1,10 @@
+#!/usr/bin/env bash
+# The run command of the README: makes the venv if needed, installs the app and serves it on
+# http://127.0.0.1:8000 with the built-in example plan and an SQLite file in this folder.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+VENV=${VENV:-.venv}
+[ -x "$VENV/bin/python" ] || python3 -m venv "$VENV"
+"$VENV/bin/python" -m pip install -q --upgrade pip >/dev/null
+"$VENV/bin/python" -m pip install -q -e .
+exec "$VENV/bin/rsoplan" serve "$@"
