@@ -1,4 +1,4 @@
-"""The command line: ``rsoplan drift|ballistic|assess PLAN``, ``rsoplan example``, ``rsoplan serve``.
+"""The command line: ``rsoplan drift/ballistic/assess PLAN``, ``example`` and ``serve``.
 
 It calls the same services as the web, so a plan gives the same answer in both. A bad plan
 prints one ``field: message`` line per error on stderr and exits with status 2.

@@ -14,7 +14,7 @@ from app import __version__
 from app.config import Settings, get_settings
 from app.errors import NotFound, PlanError, ServiceUnavailable
 from app.web import pages
-from app.web.api import assess, ballistic, drift, health, motors, plans, window, wind
+from app.web.api import assess, ballistic, drift, health, motors, plans, wind, window
 from app.web.errors import error_body, field_errors_from_pydantic
 from app.web.runner import Busy, SimulationRunner, TimedOut
 

@@ -6,8 +6,19 @@ import ast
 from pathlib import Path
 
 PHYSICS = Path(__file__).resolve().parent.parent / "app" / "physics"
-FORBIDDEN = {"fastapi", "pydantic", "sqlite3", "plotly", "jinja2", "httpx", "starlette", "app.web",
-             "app.schemas", "app.services", "app.store"}
+FORBIDDEN = {
+    "fastapi",
+    "pydantic",
+    "sqlite3",
+    "plotly",
+    "jinja2",
+    "httpx",
+    "starlette",
+    "app.web",
+    "app.schemas",
+    "app.services",
+    "app.store",
+}
 
 
 def _imports(path: Path) -> set[str]:

@@ -223,7 +223,7 @@ class Motor(StrictModel):
     @model_validator(mode="after")
     def _one_source(self) -> Motor:
         if (self.eng is None) == (self.motor_id is None):
-            raise ValueError("eng: give the motor as eng text or as the motor_id of an upload, not both")
+            raise ValueError("eng: give the motor as eng text or an uploaded motor_id, not both")
         return self
 
 

@@ -1,4 +1,4 @@
-"""JSON routes for ballistic (see ../shared/spec/API.md); routes are added by the issue that builds them."""
+"""JSON routes for ballistic (API.md); the issue that builds them adds the routes."""
 
 from __future__ import annotations
 

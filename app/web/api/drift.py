@@ -1,4 +1,4 @@
-"""JSON routes for drift (see ../shared/spec/API.md); routes are added by the issue that builds them."""
+"""JSON routes for drift (API.md); the issue that builds them adds the routes."""
 
 from __future__ import annotations
 
