@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import re
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from typing import Any
 
 from app.errors import FieldError
@@ -12,7 +12,7 @@ _FIELD_PREFIX = re.compile(r"^(?:Value error, )?([A-Za-z_][\w.]*): (.+)$", re.DO
 _LOC_ROOTS = {"body", "query", "path", "header", "cookie"}
 
 
-def field_errors_from_pydantic(errors: Iterable[dict[str, Any]]) -> list[FieldError]:
+def field_errors_from_pydantic(errors: Iterable[Mapping[str, Any]]) -> list[FieldError]:
     """Turn pydantic's error list into ours.
 
     A model-level validator names the field it rejects at the start of its message
