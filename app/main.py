@@ -76,4 +76,5 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     _install_error_handlers(app)
     for module in (health, drift, ballistic, motors, assess, wind, window, plans, pages):
         app.include_router(module.router)
+    pages.mount_static(app)
     return app

@@ -1,0 +1,32 @@
+"""The one Jinja environment of the pages (templates/ beside app/, autoescaped).
+
+Every page module renders through :func:`render`, so all pages extend ``base.html`` with the
+same globals (the app version in the footer). Built on first use, never at import time.
+"""
+
+from __future__ import annotations
+
+from functools import lru_cache
+from typing import Any
+
+from fastapi import Request
+from fastapi.responses import HTMLResponse
+from fastapi.templating import Jinja2Templates
+
+from app import __version__
+from app.paths import templates_dir
+
+
+@lru_cache(maxsize=1)
+def templates() -> Jinja2Templates:
+    # Starlette turns autoescaping on for every template; a site named <script> stays text.
+    env_templates = Jinja2Templates(directory=str(templates_dir()))
+    env_templates.env.globals["app_version"] = __version__
+    return env_templates
+
+
+def render(
+    request: Request, name: str, context: dict[str, Any] | None = None, status_code: int = 200
+) -> HTMLResponse:
+    """Render ``templates/<name>`` with ``context``; ``active`` picks the nav entry."""
+    return templates().TemplateResponse(request, name, context or {}, status_code=status_code)
