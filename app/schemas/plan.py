@@ -171,6 +171,11 @@ class Wind(StrictModel):
     valid_to: IsoDatetime | None = None
     levels: list[WindLevel] = Field(min_length=1, max_length=2_000)
     extension: WindExtension | None = None
+    notes: list[Annotated[str, Field(max_length=500)]] = Field(
+        default_factory=list,
+        max_length=50,
+        description="what the parser assumed or flagged (7799, light and variable, skipped rows)",
+    )
 
     @model_validator(mode="after")
     def _levels_ok(self) -> Wind:
