@@ -13,6 +13,7 @@ from fastapi.responses import JSONResponse
 from app import __version__
 from app.config import Settings, get_settings
 from app.errors import NotFound, PlanError, ServiceUnavailable
+from app.store import Store
 from app.web import pages
 from app.web.api import assess, ballistic, drift, health, motors, plans, wind, window
 from app.web.errors import error_body, field_errors_from_pydantic
@@ -61,9 +62,12 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     runner = SimulationRunner(settings.workers, settings.queue_size, settings.request_timeout_s)
 
     @asynccontextmanager
-    async def lifespan(_app: FastAPI) -> AsyncIterator[None]:
+    async def lifespan(app: FastAPI) -> AsyncIterator[None]:
+        # Opened on start (created and migrated), not at import or build time.
+        app.state.store = Store.open(settings.db_path)
         yield
         runner.shutdown()
+        app.state.store.close()
 
     app = FastAPI(
         title="RSO Planner",

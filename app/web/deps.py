@@ -9,6 +9,7 @@ from fastapi import Depends, Request
 from app.config import Settings
 from app.errors import PlanError
 from app.schemas.plan import Plan
+from app.store import Store
 from app.web.runner import SimulationRunner
 
 
@@ -22,8 +23,14 @@ def get_runner(request: Request) -> SimulationRunner:
     return runner
 
 
+def get_store(request: Request) -> Store:
+    store: Store = request.app.state.store
+    return store
+
+
 SettingsDep = Annotated[Settings, Depends(get_settings_dep)]
 RunnerDep = Annotated[SimulationRunner, Depends(get_runner)]
+StoreDep = Annotated[Store, Depends(get_store)]
 
 
 def check_sample_cap(plan: Plan, settings: Settings) -> None:
