@@ -1,0 +1,469 @@
+"""The launch / no-launch rules (2004 paper sections 4.1-4.4; MODEL.md section 10).
+
+Each rule that fires gives a :class:`Finding`: the rule, the zone, the feature, a severity
+and the share of drift samples landing in (or within ``feature_distance_m`` of) the
+feature. The status is the worst severity found:
+
+- ``no_go``: a rule forbids the launch (or the RSO lacks the information to allow it);
+- ``judgement``: the paper leaves it to the RSO (a few dwellings at the amber edge, a minor
+  road in amber or blue, a parcel whose owner has not answered, no site features given);
+- ``go``: nothing above; ``warning`` and ``info`` findings (an inaccessible area in green,
+  a closed road) are told but do not stop the launch.
+
+Everything is in local east/north metres from the launch site.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+import shapely
+from numpy.typing import ArrayLike, NDArray
+from shapely.geometry.base import BaseGeometry
+
+from app.physics.zones import Zone, ZoneSet
+
+KINDS = ("dwelling", "populated_area", "road", "parcel", "inaccessible")
+HABITATION = ("dwelling", "populated_area")
+SEVERITY_ORDER = {"info": 0, "warning": 1, "judgement": 2, "no_go": 3}
+
+
+@dataclass(frozen=True)
+class SiteFeature:
+    """One feature of the site map, its geometry in local metres from the launch site.
+
+    ``road_class`` (``major``/``minor``) and ``closed`` are for roads; ``permission``
+    (``granted``/``refused``/``unknown``) and ``owner`` for parcels; ``terrain`` (forest,
+    water, mud flats...) for inaccessible areas.
+    """
+
+    index: int
+    name: str
+    kind: str
+    geometry: BaseGeometry
+    road_class: str | None = None
+    closed: bool = False
+    permission: str | None = None
+    owner: str | None = None
+    terrain: str | None = None
+
+
+@dataclass(frozen=True)
+class Finding:
+    rule: str
+    zone: str | None
+    feature: str | None
+    severity: str
+    probability: float | None
+    message: str
+
+
+@dataclass(frozen=True)
+class Decision:
+    status: str
+    findings: tuple[Finding, ...]
+    features_checked: int
+
+
+def status_of(findings: Sequence[Finding]) -> str:
+    """``no_go`` if any finding is, else ``judgement`` if any is, else ``go``."""
+    worst = max((SEVERITY_ORDER[f.severity] for f in findings), default=0)
+    return {3: "no_go", 2: "judgement"}.get(worst, "go")
+
+
+def landing_share(
+    geometry: BaseGeometry,
+    east_m: NDArray[np.float64] | None,
+    north_m: NDArray[np.float64] | None,
+    distance_m: float = 0.0,
+) -> float | None:
+    """Share of landing points in ``geometry`` or within ``distance_m`` of it (None: no drift)."""
+    if east_m is None or north_m is None or len(east_m) == 0:
+        return None
+    points = shapely.points(east_m, north_m)
+    shapely.prepare(geometry)
+    if distance_m > 0:
+        hits = shapely.dwithin(geometry, points, distance_m)
+    else:
+        hits = shapely.intersects(geometry, points)
+    return float(np.count_nonzero(hits)) / len(east_m)
+
+
+def _m(value: float) -> str:
+    return f"{value:,.0f} m"
+
+
+def _zone_words(zone: Zone) -> str:
+    if zone.radius_m is not None:
+        return f"the {zone.name} zone ({_m(zone.radius_m)} around the launch site)"
+    return f"the {zone.name} zone (the drift ellipse)"
+
+
+def _pct(share: float | None) -> str:
+    if share is None:
+        return ""
+    return f" {share:.1%} of the simulated landings come down on it."
+
+
+class _Rules:
+    """The rules of one decision, sharing the zones, the landings and the finding list."""
+
+    def __init__(
+        self,
+        zones: ZoneSet,
+        east_m: NDArray[np.float64] | None,
+        north_m: NDArray[np.float64] | None,
+        feature_distance_m: float,
+        amber_edge_m: float,
+        amber_edge_max_dwellings: int,
+    ) -> None:
+        self.zones = zones
+        self.east_m = east_m
+        self.north_m = north_m
+        self.feature_distance_m = feature_distance_m
+        self.amber_edge_m = amber_edge_m
+        self.amber_edge_max_dwellings = amber_edge_max_dwellings
+        self.findings: list[Finding] = []
+
+    def add(
+        self, rule: str, zone: str | None, feature: SiteFeature | None, severity: str, text: str
+    ) -> None:
+        share = None
+        if feature is not None:
+            share = landing_share(
+                feature.geometry, self.east_m, self.north_m, self.feature_distance_m
+            )
+        name = feature.name if feature is not None else None
+        self.findings.append(Finding(rule, zone, name, severity, share, text + _pct(share)))
+
+    def _where(self, feature: SiteFeature, zone: Zone) -> str:
+        distance = self.zones.blue.distance_from_center_m(feature.geometry)
+        return f"{_label(feature)} is {_m(distance)} from the launch site, in {_zone_words(zone)}"
+
+    def habitation(self, features: Sequence[SiteFeature]) -> None:
+        homes = [f for f in features if f.kind in HABITATION]
+        blue, amber, green = self.zones.blue, self.zones.amber, self.zones.green
+        for f in homes:
+            if blue.meets(f.geometry):
+                self.add(
+                    "habitation",
+                    "blue",
+                    f,
+                    "no_go",
+                    f"{self._where(f, blue)}: no "
+                    "habitation may lie where a failed deployment can land. No launch.",
+                )
+        in_amber = [f for f in homes if amber.meets(f.geometry)]
+        assert amber.radius_m is not None
+        edge_from_m = amber.radius_m - self.amber_edge_m
+        at_edge = {
+            f.index
+            for f in in_amber
+            if f.kind == "dwelling" and amber.distance_from_center_m(f.geometry) >= edge_from_m
+        }
+        few = len(at_edge) <= self.amber_edge_max_dwellings
+        for f in in_amber:
+            if f.index in at_edge and few:
+                self.add(
+                    "habitation",
+                    "amber",
+                    f,
+                    "judgement",
+                    f"{self._where(f, amber)}, "
+                    f"within {_m(self.amber_edge_m)} of its edge: a few dwellings just at "
+                    "the edge of the amber zone are for the RSO's judgement.",
+                )
+            elif f.index in at_edge:
+                self.add(
+                    "habitation",
+                    "amber",
+                    f,
+                    "no_go",
+                    f"{self._where(f, amber)}, at its "
+                    f"edge, but {len(at_edge)} dwellings are at the edge (more than "
+                    f"{self.amber_edge_max_dwellings}): no habitation in the amber zone. "
+                    "No launch.",
+                )
+            else:
+                self.add(
+                    "habitation",
+                    "amber",
+                    f,
+                    "no_go",
+                    f"{self._where(f, amber)}: no "
+                    "habitation may lie where a misfire with good recovery can land. "
+                    "No launch.",
+                )
+        if green is not None:
+            for f in homes:
+                if green.meets(f.geometry):
+                    self.add(
+                        "habitation",
+                        "green",
+                        f,
+                        "no_go",
+                        f"{_label(f)} lies in the green "
+                        "zone: the expected landing area must be depopulated land. No "
+                        "launch.",
+                    )
+
+    def roads(self, features: Sequence[SiteFeature]) -> None:
+        zones = [self.zones.blue, self.zones.amber]
+        if self.zones.green is not None:
+            zones.append(self.zones.green)
+        for f in (f for f in features if f.kind == "road"):
+            for zone in zones:
+                if not zone.meets(f.geometry):
+                    continue
+                where = f"{_label(f)} crosses {_zone_words(zone)}"
+                if f.closed:
+                    self.add(
+                        "roads",
+                        zone.name,
+                        f,
+                        "info",
+                        f"{where}; it is marked closed for "
+                        "the flight: make sure the closure is in place before launch.",
+                    )
+                elif f.road_class == "major":
+                    self.add(
+                        "roads",
+                        zone.name,
+                        f,
+                        "no_go",
+                        f"{where} and is open: no major "
+                        "road in the amber, blue or green zone unless it is closed. No "
+                        "launch.",
+                    )
+                elif zone.name == "green":
+                    self.add(
+                        "roads",
+                        zone.name,
+                        f,
+                        "no_go",
+                        f"{where} and is open: no open road at all in the green zone. No launch.",
+                    )
+                else:
+                    self.add(
+                        "roads",
+                        zone.name,
+                        f,
+                        "judgement",
+                        f"{where} and is open: closing "
+                        "it for the flight is recommended (RSO judgement).",
+                    )
+
+    def landowners(self, features: Sequence[SiteFeature]) -> None:
+        green = self.zones.green
+        if green is None:
+            return
+        parcels = [f for f in features if f.kind == "parcel"]
+        for f in parcels:
+            if not green.meets(f.geometry):
+                continue
+            if f.permission == "refused":
+                self.add(
+                    "landowners",
+                    "green",
+                    f,
+                    "no_go",
+                    f"{_label(f)} meets the green zone "
+                    "and its owner has refused permission to land there. No launch.",
+                )
+            elif f.permission == "unknown":
+                self.add(
+                    "landowners",
+                    "green",
+                    f,
+                    "judgement",
+                    f"{_label(f)} meets the green "
+                    "zone and its owner's permission is not known (RSO judgement; ask "
+                    "the owner before launch).",
+                )
+        granted = [f.geometry for f in parcels if f.permission == "granted"]
+        covered = shapely.union_all(granted) if granted else None
+        outside = green.polygon if covered is None else green.polygon.difference(covered)
+        # A sliver of a square metre is a drawing error of the map, not land.
+        if outside.area > max(1.0, 1e-6 * green.polygon.area):
+            share = landing_share(outside, self.east_m, self.north_m, 0.0)
+            fraction = outside.area / green.polygon.area
+            self.findings.append(
+                Finding(
+                    "landowners",
+                    "green",
+                    None,
+                    "judgement",
+                    share,
+                    f"{fraction:.0%} of the green zone ({outside.area / 1e4:,.1f} ha) lies "
+                    "outside any parcel whose owner has granted permission (RSO judgement)."
+                    + _pct(share),
+                )
+            )
+
+    def inaccessible(self, features: Sequence[SiteFeature]) -> None:
+        green = self.zones.green
+        if green is None:
+            return
+        for f in (f for f in features if f.kind == "inaccessible"):
+            if green.meets(f.geometry):
+                self.add(
+                    "inaccessible",
+                    "green",
+                    f,
+                    "warning",
+                    f"{_label(f)} lies in the green "
+                    "zone: a rocket landing there may be lost; tell the landowner, as it "
+                    "may still hold live charges.",
+                )
+
+
+def _label(feature: SiteFeature) -> str:
+    kind = {
+        "dwelling": "Dwelling",
+        "populated_area": "Populated area",
+        "road": f"{(feature.road_class or '').capitalize()} road".strip(),
+        "parcel": "Parcel",
+        "inaccessible": "Inaccessible area",
+    }[feature.kind]
+    owner = f" (owner {feature.owner})" if feature.owner else ""
+    terrain = f" ({feature.terrain})" if feature.terrain else ""
+    return f"{kind} '{feature.name}'{owner}{terrain}"
+
+
+def decide(
+    zones: ZoneSet,
+    features: Sequence[SiteFeature] | None,
+    landing_east_m: ArrayLike | None = None,
+    landing_north_m: ArrayLike | None = None,
+    *,
+    feature_distance_m: float = 0.0,
+    amber_edge_m: float = 0.0,
+    amber_edge_max_dwellings: int = 3,
+    information: Sequence[Finding] = (),
+) -> Decision:
+    """Apply the rules of MODEL.md section 10 to the site's features.
+
+    Parameters
+    ----------
+    zones
+        The four zones (local metres); green may be None when no drift ran.
+    features
+        The site's features in local metres; None or empty: no feature is checked and the
+        answer says so (a ``judgement`` finding), never a silent ``go``.
+    landing_east_m, landing_north_m
+        The drift samples' landing points (m from the site), for each finding's probability.
+    feature_distance_m
+        A landing this near a feature counts as on it.
+    amber_edge_m
+        Dwellings in amber at least ``amber_radius - amber_edge_m`` from the site are "just
+        at its edge": up to ``amber_edge_max_dwellings`` of them are RSO judgement, not
+        no-go (the paper's "a few dwellings").
+    information
+        Findings of :func:`information_findings`, listed first.
+    """
+    if not math.isfinite(feature_distance_m) or feature_distance_m < 0:
+        feature_distance_m = 0.0
+    east = None if landing_east_m is None else np.asarray(landing_east_m, dtype=float)
+    north = None if landing_north_m is None else np.asarray(landing_north_m, dtype=float)
+    rules = _Rules(zones, east, north, feature_distance_m, amber_edge_m, amber_edge_max_dwellings)
+    rules.findings.extend(information)
+    if not features:
+        rules.findings.append(
+            Finding(
+                "features",
+                None,
+                None,
+                "judgement",
+                None,
+                "No site features were given, so no dwellings, roads, landowners or "
+                "inaccessible areas were checked against the zones: the RSO must check the "
+                "map by hand.",
+            )
+        )
+        return Decision(status_of(rules.findings), tuple(rules.findings), 0)
+    rules.habitation(features)
+    rules.roads(features)
+    rules.landowners(features)
+    rules.inaccessible(features)
+    if zones.green is None:
+        rules.findings.append(
+            Finding(
+                "information",
+                "green",
+                None,
+                "no_go",
+                None,
+                "No green zone could be drawn (no drift), so the features were not checked "
+                "against it.",
+            )
+        )
+    return Decision(status_of(rules.findings), tuple(rules.findings), len(features))
+
+
+def information_findings(
+    *,
+    has_wind: bool,
+    launch_time_s: float | None = None,
+    valid_from_s: float | None = None,
+    valid_to_s: float | None = None,
+    apogee_m_amsl: float | None = None,
+    wind_top_m_amsl: float | None = None,
+    extension_enabled: bool = True,
+) -> list[Finding]:
+    """The information rule (2004 paper section 4.4): refuse not because the flight is unsafe
+    but because the RSO lacks what is needed to allow it.
+
+    Times are POSIX seconds (UTC). No wind profile, a launch time outside the forecast's
+    validity, or an apogee above the top of the wind data with the extension switched off:
+    ``no_go``. A launch time or validity that is not given cannot be checked: ``judgement``.
+    """
+    out: list[Finding] = []
+
+    def add(severity: str, text: str) -> None:
+        out.append(Finding("information", None, None, severity, None, text))
+
+    if not has_wind:
+        add(
+            "no_go",
+            "No wind profile was given: without the day's winds the landing area "
+            "cannot be predicted. No launch for lack of information.",
+        )
+        return out
+    if launch_time_s is not None and (valid_from_s is not None or valid_to_s is not None):
+        early = valid_from_s is not None and launch_time_s < valid_from_s
+        late = valid_to_s is not None and launch_time_s > valid_to_s
+        if early or late:
+            add(
+                "no_go",
+                "The launch time is outside the wind forecast's validity "
+                f"({'before its start' if early else 'after its end'}): the winds used are "
+                "not the winds of the flight. No launch for lack of information.",
+            )
+    elif launch_time_s is None and (valid_from_s is not None or valid_to_s is not None):
+        add(
+            "judgement",
+            "No launch time was given, so the forecast's validity could not be "
+            "checked: the RSO must confirm the winds are current.",
+        )
+    else:
+        add(
+            "judgement",
+            "The wind profile does not say when it is valid, so the planner "
+            "cannot tell it is current: the RSO must confirm the winds are the day's.",
+        )
+    if (
+        not extension_enabled
+        and apogee_m_amsl is not None
+        and wind_top_m_amsl is not None
+        and apogee_m_amsl > wind_top_m_amsl
+    ):
+        add(
+            "no_go",
+            f"The apogee ({_m(apogee_m_amsl)} AMSL) is above the top of the wind data "
+            f"({_m(wind_top_m_amsl)} AMSL) and the extension above the data is switched off: "
+            "the winds of the upper descent are unknown. No launch for lack of information.",
+        )
+    return out
