@@ -218,6 +218,12 @@ class Zones(StrictModel):
     feature_distance_m: float = Field(
         default=0.0, ge=0, le=100_000, description="a sample this near a feature counts as in it"
     )
+    amber_edge_percent: float = Field(
+        default=5.0, ge=0, le=100, description="dwellings this near amber's edge: RSO judgement"
+    )
+    amber_edge_max_dwellings: int = Field(
+        default=3, ge=0, le=1_000, description="more dwellings than this at the edge: no launch"
+    )
 
 
 class Motor(StrictModel):
