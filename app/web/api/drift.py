@@ -1,7 +1,19 @@
-"""JSON routes for drift (API.md); the issue that builds them adds the routes."""
+"""POST /api/v1/drift: the wind-drift Monte Carlo of a plan (API.md, MODEL.md section 7)."""
 
 from __future__ import annotations
 
 from fastapi import APIRouter
 
+from app.schemas.drift import DriftAnswer
+from app.schemas.plan import Plan
+from app.services import drift as drift_service
+from app.web.deps import RunnerDep, SettingsDep, check_sample_cap
+
 router = APIRouter(prefix="/api/v1", tags=["drift"])
+
+
+@router.post("/drift", response_model=DriftAnswer)
+async def post_drift(plan: Plan, settings: SettingsDep, runner: RunnerDep) -> DriftAnswer:
+    """Run the drift of the plan; 422 names each bad field."""
+    check_sample_cap(plan, settings)
+    return await runner.run(drift_service.run, plan)

@@ -1,0 +1,145 @@
+"""The drift answer (API.md "drift" keys, MODEL.md section 7). Names are a contract.
+
+Positions are local east/north metres; ``landing_points`` and ``mean_landing`` are from the
+launch site, ``from_apogee`` statistics from the sub-apogee point. Bearings are degrees true
+in [0, 360); an ellipse's axis bearing lies in [0, 180).
+"""
+
+from __future__ import annotations
+
+from typing import Literal
+
+from pydantic import BaseModel, ConfigDict, Field
+
+
+class AnswerModel(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+
+class Point(AnswerModel):
+    east_m: float
+    north_m: float
+
+
+class Landing(AnswerModel):
+    east_m: float
+    north_m: float
+    range_m: float = Field(description="from the launch site")
+    bearing_deg: float = Field(description="from the launch site, degrees true")
+
+
+class FromApogee(AnswerModel):
+    """Range and bearing of the landing points from the sub-apogee point.
+
+    ``*_3sd_*`` are mean -/+ 3 standard deviations, as the 2006 spreadsheet's "Results +/-3
+    sigma" (a range below zero is reported as computed, not clipped). Bearing statistics are
+    circular: the mean is the direction of the mean unit vector, the deviations are taken
+    from it within -180..180.
+    """
+
+    mean_range_m: float
+    range_sd_m: float
+    min_range_m: float
+    max_range_m: float
+    mean_minus_3sd_range_m: float
+    mean_plus_3sd_range_m: float
+    mean_bearing_deg: float
+    bearing_sd_deg: float
+    min_bearing_deg: float
+    max_bearing_deg: float
+    mean_minus_3sd_bearing_deg: float
+    mean_plus_3sd_bearing_deg: float
+
+
+class EllipseOut(AnswerModel):
+    kind: Literal["sigma", "probability"]
+    level: float = Field(description="n for sigma ellipses, p for probability ellipses")
+    scale: float = Field(description="k: n, or sqrt(-2 ln(1-p))")
+    gaussian_coverage: float = Field(description="share of a 2-D Gaussian inside")
+    center_east_m: float
+    center_north_m: float
+    semi_major_m: float
+    semi_minor_m: float
+    major_axis_bearing_deg: float
+    fraction_inside: float = Field(description="share of the samples inside")
+
+
+class ProfileLayer(AnswerModel):
+    """One layer of the mean descent (top down)."""
+
+    altitude_m_amsl: float = Field(description="mid-height, where wind and speed are taken")
+    top_m_amsl: float
+    bottom_m_amsl: float
+    time_s: float = Field(description="time from apogee at the layer's bottom")
+    layer_time_s: float
+    speed_ms: float = Field(description="descent speed")
+    density_kgm3: float
+    under_main: bool
+    wind_speed_ms: float
+    wind_direction_deg: float = Field(description="direction the wind blows FROM")
+    wind_source: Literal["interpolated", "held", "extended"]
+    variable: bool
+    drift_east_m: float = Field(description="mean path, from the launch site, at the bottom")
+    drift_north_m: float
+    mc_mean_east_m: float = Field(description="Monte Carlo mean so far, from the launch site")
+    mc_mean_north_m: float
+
+
+class Descent(AnswerModel):
+    time_s: float
+    touchdown_speed_ms: float
+    touchdown_energy_j: float
+    profile: list[ProfileLayer]
+
+
+class WindUsed(AnswerModel):
+    """The interpolated wind at each layer's mid-height, with the errors drawn around it."""
+
+    altitude_m_amsl: float
+    speed_ms: float
+    direction_deg: float = Field(description="FROM, degrees true")
+    variable: bool
+    source: Literal["interpolated", "held", "extended"]
+    sigma_speed_ms: float
+    sigma_direction_deg: float
+
+
+class WindLevelSI(AnswerModel):
+    altitude_m_amsl: float
+    direction_deg: float = Field(description="FROM, degrees true")
+    speed_ms: float
+    variable: bool
+
+
+class DriftInputs(AnswerModel):
+    """The settings this answer was computed with (echo of the plan's simulation block)."""
+
+    error_model: Literal["correlated", "layer"]
+    correlation_length_m: float
+    k_random: float
+    k_variability: float
+    layer_m: float
+    layers: int
+    site_elevation_m: float
+    apogee_m_amsl: float
+    main_deploy_m_agl: float | None
+    wind_levels: list[WindLevelSI]
+
+
+class DriftAnswer(AnswerModel):
+    model_version: str
+    samples: int
+    seed: int
+    landing_points: list[tuple[float, float]] = Field(
+        description="[[east_m, north_m], ...] from the launch site"
+    )
+    mean_landing: Landing = Field(description="Monte Carlo mean, from the launch site")
+    mean_path_landing: Landing = Field(description="deterministic descent through mean winds")
+    sub_apogee: Point
+    from_apogee: FromApogee
+    covariance_m2: list[list[float]]
+    ellipses: list[EllipseOut]
+    descent: Descent
+    wind_profile: list[WindUsed]
+    inputs: DriftInputs
+    warnings: list[str]

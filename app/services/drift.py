@@ -1,0 +1,382 @@
+"""Plan -> drift Monte Carlo -> answer (MODEL.md sections 5-7, API.md "drift").
+
+Entry points:
+
+- ``run(plan) -> DriftAnswer``: what POST /api/v1/drift and ``rsoplan drift`` answer.
+- ``summary(answer) -> str``: the short human summary of ``rsoplan drift --summary``.
+- ``simulate(plan) -> DriftRun``: the same run, keeping the raw physics for other services
+  (assess, zones) so they need not run it again: ``DriftRun.result`` is the
+  :class:`~app.physics.drift.DriftResult` (``result.landing_east_m`` /
+  ``result.landing_north_m``: every sample's landing point from the launch site, float64
+  arrays; ``result.path``: the deterministic mean path), ``DriftRun.scatter`` the
+  :class:`~app.physics.ellipses.Scatter` (mean and covariance; ``scatter.probability_ellipse
+  (p)`` builds the green zone's ellipse for any p), ``DriftRun.ellipses`` the standard
+  ellipses with their fractions inside, and ``DriftRun.answer`` the DriftAnswer.
+
+Physics input errors (ModelInputError) come back as PlanError naming the plan field.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from app import __version__
+from app.physics.drift import (
+    DriftResult,
+    ErrorModel,
+    RangeBearingStats,
+    bearing_deg,
+    layer_sigmas,
+)
+from app.physics.drift import simulate as simulate_drift
+from app.physics.ellipses import (
+    Ellipse,
+    Scatter,
+    fraction_inside,
+    sigma_coverage,
+    standard_ellipses,
+)
+from app.physics.errors import ModelInputError
+from app.physics.wind import WindProfile
+from app.schemas.drift import (
+    Descent,
+    DriftAnswer,
+    DriftInputs,
+    EllipseOut,
+    FromApogee,
+    Landing,
+    Point,
+    ProfileLayer,
+    WindLevelSI,
+    WindUsed,
+)
+from app.schemas.plan import Plan
+from app.services.convert import (
+    FLIGHT_FIELDS,
+    atmosphere_from_plan,
+    descent_body_from_plan,
+    flight_from_plan,
+    plan_error,
+    wind_profile_from_plan,
+)
+
+MODEL_VERSION = f"rso-drift/1 (app {__version__})"
+FT = 0.3048
+TOUCHDOWN_ENERGY_NOTE_J = 75.0
+SIMULATION_FIELDS = {
+    "kind": "simulation.error_model",
+    "correlation_length_m": "simulation.correlation_length_m",
+    "k_random": "simulation.k_random",
+    "k_variability": "simulation.k_variability",
+    "samples": "simulation.samples",
+    **FLIGHT_FIELDS,
+}
+# Centimetres are far below the model's accuracy and keep the JSON small.
+POINT_DECIMALS = 2
+
+
+@dataclass(frozen=True)
+class DriftRun:
+    """One drift run: the raw physics and the answer built from it."""
+
+    result: DriftResult
+    scatter: Scatter
+    ellipses: list[tuple[Ellipse, float]]
+    answer: DriftAnswer
+
+
+def error_model_from_plan(plan: Plan) -> ErrorModel:
+    s = plan.simulation
+    try:
+        return ErrorModel(
+            kind=s.error_model,
+            correlation_length_m=s.correlation_length_m,
+            k_random=s.k_random,
+            k_variability=s.k_variability,
+        )
+    except ModelInputError as exc:
+        raise plan_error(exc, SIMULATION_FIELDS, "simulation") from exc
+
+
+def simulate(plan: Plan) -> DriftRun:
+    """Run the drift of ``plan`` and keep the raw arrays (see the module docstring)."""
+    atmosphere = atmosphere_from_plan(plan)
+    body = descent_body_from_plan(plan)
+    profile = wind_profile_from_plan(plan)
+    flight = flight_from_plan(plan)
+    errors = error_model_from_plan(plan)
+    rng = np.random.default_rng(plan.simulation.seed)
+    try:
+        result = simulate_drift(
+            flight,
+            profile,
+            body,
+            atmosphere,
+            errors,
+            plan.simulation.layer_m,
+            plan.simulation.samples,
+            rng,
+        )
+    except ModelInputError as exc:
+        raise plan_error(exc, SIMULATION_FIELDS, "plan") from exc
+    east, north = result.landing_east_m, result.landing_north_m
+    scatter = Scatter.of(east, north)
+    ellipses = standard_ellipses(east, north)
+    answer = _answer(plan, result, profile, errors, scatter, ellipses)
+    return DriftRun(result=result, scatter=scatter, ellipses=ellipses, answer=answer)
+
+
+def run(plan: Plan) -> DriftAnswer:
+    """The drift answer of ``plan`` (POST /api/v1/drift, ``rsoplan drift``)."""
+    return simulate(plan).answer
+
+
+def green_ellipse(run: DriftRun, probability: float) -> tuple[Ellipse, float]:
+    """The probability ellipse for any p, with its fraction inside (for the zones)."""
+    ellipse = run.scatter.probability_ellipse(probability)
+    east, north = run.result.landing_east_m, run.result.landing_north_m
+    return ellipse, fraction_inside(ellipse, east, north)
+
+
+def _landing(east: float, north: float) -> Landing:
+    return Landing(
+        east_m=east,
+        north_m=north,
+        range_m=float(np.hypot(east, north)),
+        bearing_deg=float(bearing_deg(east, north)),
+    )
+
+
+def _from_apogee(result: DriftResult) -> FromApogee:
+    s = RangeBearingStats.of(result.samples.east_m, result.samples.north_m)
+    return FromApogee(
+        mean_range_m=s.mean_range_m,
+        range_sd_m=s.range_sd_m,
+        min_range_m=s.min_range_m,
+        max_range_m=s.max_range_m,
+        mean_minus_3sd_range_m=s.mean_range_m - 3 * s.range_sd_m,
+        mean_plus_3sd_range_m=s.mean_range_m + 3 * s.range_sd_m,
+        mean_bearing_deg=s.mean_bearing_deg,
+        bearing_sd_deg=s.bearing_sd_deg,
+        min_bearing_deg=s.min_bearing_deg,
+        max_bearing_deg=s.max_bearing_deg,
+        mean_minus_3sd_bearing_deg=(s.mean_bearing_deg - 3 * s.bearing_sd_deg) % 360.0,
+        mean_plus_3sd_bearing_deg=(s.mean_bearing_deg + 3 * s.bearing_sd_deg) % 360.0,
+    )
+
+
+def _ellipse_out(ellipse: Ellipse, inside: float) -> EllipseOut:
+    coverage = sigma_coverage(ellipse.level) if ellipse.kind == "sigma" else float(ellipse.level)
+    return EllipseOut(
+        kind=ellipse.kind,
+        level=ellipse.level,
+        scale=ellipse.scale,
+        gaussian_coverage=coverage,
+        center_east_m=ellipse.center_east_m,
+        center_north_m=ellipse.center_north_m,
+        semi_major_m=ellipse.semi_major_m,
+        semi_minor_m=ellipse.semi_minor_m,
+        major_axis_bearing_deg=ellipse.major_axis_bearing_deg,
+        fraction_inside=inside,
+    )
+
+
+def _sources(result: DriftResult) -> list[str]:
+    wind = result.path.wind
+    return [
+        "extended" if e else "held" if h else "interpolated"
+        for e, h in zip(wind.extended.tolist(), wind.held.tolist(), strict=True)
+    ]
+
+
+def _descent(result: DriftResult, sources: list[str], mass_kg: float) -> Descent:
+    path, layers, flight = result.path, result.path.layers, result.flight
+    oe, on = flight.apogee_offset_east_m, flight.apogee_offset_north_m
+    mc_east = np.cumsum(result.samples.layer_mean_east_m) + oe
+    mc_north = np.cumsum(result.samples.layer_mean_north_m) + on
+    columns = zip(
+        layers.mid_m_amsl.tolist(),
+        layers.top_m_amsl.tolist(),
+        layers.bottom_m_amsl.tolist(),
+        path.time_s.tolist(),
+        path.layer_time_s.tolist(),
+        path.speed_ms.tolist(),
+        path.density_kgm3.tolist(),
+        layers.under_main.tolist(),
+        path.wind.speed_ms.tolist(),
+        path.wind.direction_from_deg.tolist(),
+        sources,
+        path.wind.variable.tolist(),
+        (path.drift_east_m + oe).tolist(),
+        (path.drift_north_m + on).tolist(),
+        mc_east.tolist(),
+        mc_north.tolist(),
+        strict=True,
+    )
+    names = list(ProfileLayer.model_fields)
+    profile = [
+        ProfileLayer.model_construct(**dict(zip(names, row, strict=True))) for row in columns
+    ]
+    v = path.touchdown_speed_ms
+    return Descent(
+        time_s=path.descent_time_s,
+        touchdown_speed_ms=v,
+        touchdown_energy_j=0.5 * mass_kg * v**2,
+        profile=profile,
+    )
+
+
+def _wind_used(result: DriftResult, errors: ErrorModel, sources: list[str]) -> list[WindUsed]:
+    sigma_speed, sigma_dir = layer_sigmas(result.path, errors)
+    wind = result.path.wind
+    rows = zip(
+        wind.altitude_m_amsl.tolist(),
+        wind.speed_ms.tolist(),
+        wind.direction_from_deg.tolist(),
+        wind.variable.tolist(),
+        sources,
+        sigma_speed.tolist(),
+        np.degrees(sigma_dir).tolist(),
+        strict=True,
+    )
+    names = list(WindUsed.model_fields)
+    return [WindUsed.model_construct(**dict(zip(names, row, strict=True))) for row in rows]
+
+
+def _warnings(
+    plan: Plan, result: DriftResult, profile: WindProfile, errors: ErrorModel, energy_j: float
+) -> list[str]:
+    """What the RSO must know about how this answer was made (MODEL.md sections 4, 6, 7)."""
+    out: list[str] = []
+    wind, layers = result.path.wind, result.path.layers
+    top_ft = profile.top_m_amsl / FT
+    apogee_ft = result.flight.apogee_m_amsl / FT
+    n = layers.count
+    extended = int(np.count_nonzero(wind.extended))
+    if extended:
+        out.append(
+            f"site + apogee is {apogee_ft:,.0f} ft AMSL, above the wind data top "
+            f"({top_ft:,.0f} ft AMSL): {extended} of {n} layers use the extension above it "
+            f"(heading held at the top level's, speed on the line through the two highest "
+            f"levels to a peak at {profile.extension.peak_altitude_m_amsl / FT:,.0f} ft, zero "
+            f"at {profile.extension.zero_altitude_m_amsl / FT:,.0f} ft; MODEL.md section 4)"
+        )
+    above_held = int(np.count_nonzero(wind.held & (wind.altitude_m_amsl > profile.top_m_amsl)))
+    if above_held:
+        why = (
+            "the extension is disabled"
+            if not profile.extension.enabled
+            else ("the data reach above the extension's zero altitude")
+        )
+        out.append(
+            f"site + apogee is {apogee_ft:,.0f} ft AMSL, above the wind data top "
+            f"({top_ft:,.0f} ft AMSL): {above_held} of {n} layers hold the top level's wind "
+            f"({why})"
+        )
+    below_held = int(np.count_nonzero(wind.held & (wind.altitude_m_amsl < profile.bottom_m_amsl)))
+    if below_held:
+        out.append(
+            f"the lowest wind level is {profile.bottom_m_amsl / FT:,.0f} ft AMSL, above the "
+            f"ground at {result.flight.site_elevation_m / FT:,.0f} ft AMSL: {below_held} of {n} "
+            f"layers hold its wind (give a surface level)"
+        )
+    if energy_j > TOUCHDOWN_ENERGY_NOTE_J:
+        out.append(
+            f"touchdown at {result.path.touchdown_speed_ms:.1f} m/s: kinetic energy "
+            f"{energy_j:,.0f} J is above {TOUCHDOWN_ENERGY_NOTE_J:.0f} J (safety note: about "
+            f"20 J can fracture a skull)"
+        )
+    if plan.rocket.main is None and plan.flight.main_deploy_m_agl is not None:
+        out.append("flight.main_deploy_m_agl is not used: the rocket has no main parachute")
+    if errors.kind == "layer":
+        out.append(
+            "error model 'layer' (the 2006 spreadsheet's): errors independent from layer to "
+            "layer make the scatter shrink with the square root of the layer thickness, so "
+            "its ellipses and green zone are overconfident; 'correlated' is the safer model"
+        )
+    if errors.k_random == 0 and errors.k_variability == 0:
+        out.append("k_random and k_variability are 0: every sample is the mean path")
+    return out
+
+
+def _answer(
+    plan: Plan,
+    result: DriftResult,
+    profile: WindProfile,
+    errors: ErrorModel,
+    scatter: Scatter,
+    ellipses: list[tuple[Ellipse, float]],
+) -> DriftAnswer:
+    sources = _sources(result)
+    descent = _descent(result, sources, plan.rocket.dry_mass_kg)
+    east, north = result.landing_east_m, result.landing_north_m
+    points = np.round(np.column_stack([east, north]), POINT_DECIMALS).tolist()
+    flight = result.flight
+    path = result.path
+    return DriftAnswer(
+        model_version=MODEL_VERSION,
+        samples=result.samples.count,
+        seed=plan.simulation.seed,
+        landing_points=[(p[0], p[1]) for p in points],
+        mean_landing=_landing(scatter.mean_east_m, scatter.mean_north_m),
+        mean_path_landing=_landing(
+            path.landing_east_m + flight.apogee_offset_east_m,
+            path.landing_north_m + flight.apogee_offset_north_m,
+        ),
+        sub_apogee=Point(east_m=flight.apogee_offset_east_m, north_m=flight.apogee_offset_north_m),
+        from_apogee=_from_apogee(result),
+        covariance_m2=scatter.covariance_m2.tolist(),
+        ellipses=[_ellipse_out(e, inside) for e, inside in ellipses],
+        descent=descent,
+        wind_profile=_wind_used(result, errors, sources),
+        inputs=DriftInputs(
+            error_model=errors.kind,
+            correlation_length_m=errors.correlation_length_m,
+            k_random=errors.k_random,
+            k_variability=errors.k_variability,
+            layer_m=plan.simulation.layer_m,
+            layers=path.layers.count,
+            site_elevation_m=flight.site_elevation_m,
+            apogee_m_amsl=flight.apogee_m_amsl,
+            main_deploy_m_agl=flight.main_deploy_m_agl,
+            wind_levels=[
+                WindLevelSI(
+                    altitude_m_amsl=lv.altitude_m_amsl,
+                    direction_deg=lv.direction_from_deg,
+                    speed_ms=lv.speed_ms,
+                    variable=lv.variable,
+                )
+                for lv in profile.levels
+            ],
+        ),
+        warnings=_warnings(plan, result, profile, errors, descent.touchdown_energy_j),
+    )
+
+
+def summary(answer: DriftAnswer) -> str:
+    """A few lines an RSO reads at a glance."""
+    m, d, a = answer.mean_landing, answer.mean_path_landing, answer.from_apogee
+    green = next((e for e in answer.ellipses if e.kind == "probability" and e.level == 0.997), None)
+    lines = [
+        f"Drift: {answer.samples} samples, seed {answer.seed}, "
+        f"error model {answer.inputs.error_model}, {answer.inputs.layers} layers",
+        f"Descent time {answer.descent.time_s:.0f} s, touchdown "
+        f"{answer.descent.touchdown_speed_ms:.1f} m/s ({answer.descent.touchdown_energy_j:.0f} J)",
+        f"Mean landing (Monte Carlo): {m.range_m:.0f} m at {m.bearing_deg:.0f} deg "
+        f"(east {m.east_m:.0f} m, north {m.north_m:.0f} m)",
+        f"Mean path (no errors):      {d.range_m:.0f} m at {d.bearing_deg:.0f} deg",
+        f"From sub-apogee: range {a.mean_range_m:.0f} m (min {a.min_range_m:.0f}, max "
+        f"{a.max_range_m:.0f}, mean +/- 3 SD {a.mean_minus_3sd_range_m:.0f} to "
+        f"{a.mean_plus_3sd_range_m:.0f}), bearing {a.mean_bearing_deg:.0f} deg "
+        f"(SD {a.bearing_sd_deg:.0f})",
+    ]
+    if green is not None:
+        lines.append(
+            f"99.7% ellipse: {green.semi_major_m:.0f} x {green.semi_minor_m:.0f} m semi-axes, "
+            f"major axis {green.major_axis_bearing_deg:.0f} deg, "
+            f"{100 * green.fraction_inside:.1f}% of samples inside"
+        )
+    lines += [f"Warning: {w}" for w in answer.warnings]
+    return "\n".join(lines)
