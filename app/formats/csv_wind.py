@@ -1,0 +1,211 @@
+"""A wind profile as CSV, for any source the other parsers do not read.
+
+The first line (after ``#`` comments) is the header: ``altitude``, ``speed``, ``direction``
+and optionally ``sigma`` (this level's speed error), ``temperature`` (degC) and
+``variable`` (true/false, yes/no, 1/0). Units come with the header, as a suffix
+(``altitude_ft``, ``altitude (m)``, ``speed_kt``, ``speed [m/s]``, ``sigma_mph``,
+``direction_toward``) or as parameters; given both ways they must agree, and a unit given
+neither way is an error (no silent default). ``sigma`` in another speed unit than
+``speed`` is converted to the speed's unit. Cells are separated by commas, semicolons or
+tabs (whichever the header uses).
+"""
+
+from __future__ import annotations
+
+import csv
+import re
+
+from app.formats.wind_common import RawLevel, build_wind, check_repeated, text_error
+from app.schemas.plan import Wind
+
+_ALIASES = {
+    "altitude": "altitude",
+    "alt": "altitude",
+    "height": "altitude",
+    "speed": "speed",
+    "spd": "speed",
+    "direction": "direction",
+    "dir": "direction",
+    "sigma": "sigma",
+    "sigma_speed": "sigma",
+    "temperature": "temperature",
+    "temp": "temperature",
+    "variable": "variable",
+}
+_HEADER_CELL = re.compile(r"^([a-z]+(?:_speed)?)(?:[\s_]*[(\[]?\s*([a-z/°]+)\s*[)\]]?)?$")
+_ALTITUDE_UNITS = {"ft": "ft", "feet": "ft", "m": "m", "metres": "m", "meters": "m"}
+_SPEED_UNITS = {
+    "kt": "kt",
+    "kts": "kt",
+    "knot": "kt",
+    "knots": "kt",
+    "mph": "mph",
+    "ms": "ms",
+    "m/s": "ms",
+    "mps": "ms",
+    "kmh": "kmh",
+    "km/h": "kmh",
+    "kph": "kmh",
+}
+_DIRECTIONS = {"from": "from", "toward": "toward", "towards": "toward", "to": "toward"}
+_DIRECTION_PLAIN = {"deg", "degrees", "°", "true"}
+# metres per second in one unit
+_MS_PER = {"kt": 1852.0 / 3600.0, "mph": 0.44704, "ms": 1.0, "kmh": 1.0 / 3.6}
+_TRUE = {"true", "yes", "y", "1", "vrb"}
+_FALSE = {"false", "no", "n", "0", ""}
+EXPECTED = (
+    "a CSV header such as 'altitude_ft,speed_kt,direction,sigma_kt' (altitude, speed and "
+    "direction required)"
+)
+
+
+def parse(
+    text: str,
+    *,
+    altitude_unit: str | None = None,
+    speed_unit: str | None = None,
+    direction: str | None = None,
+    station: str | None = None,
+) -> Wind:
+    """Read a CSV wind profile into the plan's Wind, in the units it declares."""
+    lines = [
+        (n, line)
+        for n, line in enumerate(text.splitlines(), start=1)
+        if line.strip() and not line.lstrip().startswith("#")
+    ]
+    if not lines:
+        raise text_error(None, f"empty: expected {EXPECTED}")
+    header_no, header_line = lines[0]
+    delimiter = max((",", ";", "\t"), key=header_line.count)
+    header = next(csv.reader([header_line], delimiter=delimiter))
+    columns, units = _read_header(header_no, header)
+    alt_unit = _agree(header_no, "altitude", units.get("altitude"), altitude_unit, _ALTITUDE_UNITS)
+    spd_unit = _agree(header_no, "speed", units.get("speed"), speed_unit, _SPEED_UNITS)
+    dir_unit = _agree(
+        header_no,
+        "direction",
+        units.get("direction"),
+        direction or None,
+        _DIRECTIONS,
+        default="from",
+    )
+    sigma_unit = _SPEED_UNITS[units["sigma"]] if units.get("sigma") else spd_unit
+    rows: list[RawLevel] = []
+    for line_no, line in lines[1:]:
+        cells = [c.strip() for c in next(csv.reader([line], delimiter=delimiter))]
+        if len(cells) != len(header):
+            raise text_error(
+                line_no,
+                f"expected {len(header)} cells as in the header on line {header_no}, "
+                f"found {len(cells)}",
+            )
+        rows.append(_row(line_no, cells, columns, sigma_unit, spd_unit))
+    if not rows:
+        raise text_error(header_no, "the header has no rows under it: expected one row a level")
+    check_repeated(rows, alt_unit)
+    return build_wind(
+        rows,
+        altitude_unit=alt_unit,
+        speed_unit=spd_unit,
+        direction=dir_unit,
+        source=f"CSV wind profile, {len(rows)} levels",
+        station=station,
+    )
+
+
+def _read_header(line_no: int, header: list[str]) -> tuple[dict[str, int], dict[str, str]]:
+    columns: dict[str, int] = {}
+    units: dict[str, str] = {}
+    for index, raw in enumerate(header):
+        cell = raw.strip().lower()
+        match = _HEADER_CELL.match(cell)
+        name = _ALIASES.get(match.group(1)) if match else None
+        if match is None or name is None:
+            raise text_error(
+                line_no, f"header cell {raw.strip()!r} is not a known column: expected {EXPECTED}"
+            )
+        if name in columns:
+            raise text_error(line_no, f"header: column {name!r} is given twice")
+        columns[name] = index
+        unit = match.group(2)
+        if unit and not (name == "direction" and unit in _DIRECTION_PLAIN):
+            if name == "sigma" and unit not in _SPEED_UNITS:
+                raise text_error(line_no, f"header {raw.strip()!r}: unknown speed unit {unit!r}")
+            units[name] = unit
+    missing = [n for n in ("altitude", "speed", "direction") if n not in columns]
+    if missing:
+        raise text_error(line_no, f"header: no {', '.join(missing)} column; expected {EXPECTED}")
+    return columns, units
+
+
+def _agree(
+    line_no: int,
+    name: str,
+    from_header: str | None,
+    given: str | None,
+    known: dict[str, str],
+    default: str | None = None,
+) -> str:
+    header_unit = None
+    if from_header is not None:
+        header_unit = known.get(from_header)
+        if header_unit is None:
+            raise text_error(
+                line_no,
+                f"header: {name} unit {from_header!r} is not one of {', '.join(sorted(known))}",
+            )
+    if given is not None and given not in known.values():
+        raise text_error(None, f"{name} unit {given!r} is not one of {sorted(set(known.values()))}")
+    if header_unit and given and header_unit != given:
+        raise text_error(line_no, f"header says {name} in {header_unit} but {given} was asked for")
+    unit = header_unit or given or default
+    if unit is None:
+        raise text_error(
+            line_no,
+            f"header: the {name} column gives no unit; write it as e.g. '{name}_"
+            f"{next(iter(known))}' or pass the unit",
+        )
+    return unit
+
+
+def _row(
+    line_no: int, cells: list[str], columns: dict[str, int], sigma_unit: str, speed_unit: str
+) -> RawLevel:
+    def number(name: str) -> float | None:
+        if name not in columns or not cells[columns[name]]:
+            return None
+        try:
+            value = float(cells[columns[name]])
+        except ValueError as exc:
+            raise text_error(
+                line_no, f"{name}: expected a number, got {cells[columns[name]]!r}"
+            ) from exc
+        if value != value or abs(value) == float("inf"):
+            raise text_error(line_no, f"{name}: expected a finite number")
+        return value
+
+    altitude, speed, direction = number("altitude"), number("speed"), number("direction")
+    for name, value in (("altitude", altitude), ("speed", speed), ("direction", direction)):
+        if value is None:
+            raise text_error(
+                line_no, f"{name}: empty; every level needs altitude, speed and direction"
+            )
+    sigma = number("sigma")
+    if sigma is not None and sigma_unit != speed_unit:
+        sigma = sigma * _MS_PER[sigma_unit] / _MS_PER[speed_unit]
+    variable = False
+    if "variable" in columns:
+        flag = cells[columns["variable"]].lower()
+        if flag not in _TRUE | _FALSE:
+            raise text_error(line_no, f"variable: expected true or false, got {flag!r}")
+        variable = flag in _TRUE
+    assert altitude is not None and speed is not None and direction is not None
+    return RawLevel(
+        altitude=altitude,
+        direction_deg=direction,
+        speed=speed,
+        line_no=line_no,
+        variable=variable,
+        temperature_c=number("temperature"),
+        sigma_speed=sigma,
+    )
