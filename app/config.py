@@ -27,6 +27,11 @@ class Settings(BaseSettings):
     forecast_url: str = "https://api.open-meteo.com/v1/forecast"
     forecast_timeout_s: float = Field(default=10.0, gt=0)
     secret_key: str | None = Field(default=None, description="signs session cookies")
+    allow_remote_without_token: bool = Field(
+        default=False,
+        description="serve on a non-loopback host with no RSO_API_TOKEN (only for a container "
+        "that binds 0.0.0.0 inside and is published on 127.0.0.1 outside)",
+    )
 
 
 def get_settings(**overrides: object) -> Settings:

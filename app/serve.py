@@ -8,6 +8,7 @@ import uvicorn
 
 from app.config import get_settings
 from app.main import create_app
+from app.web.auth import bind_problem, startup_message
 
 log = logging.getLogger("rso_planner")
 
@@ -22,6 +23,10 @@ def serve(host: str | None = None, port: int | None = None, db_path: str | None 
         overrides["db_path"] = db_path
     settings = get_settings(**overrides)
     logging.basicConfig(level=logging.INFO, format="%(asctime)s %(levelname)s %(message)s")
+    problem = bind_problem(settings)
+    if problem is not None:
+        raise SystemExit(f"rsoplan serve: {problem}")
+    log.info("%s", startup_message(settings))
     log.info(
         "RSO Planner listening on http://%s:%d, database %s",
         settings.host,

@@ -1,7 +1,246 @@
-"""JSON routes for plans (API.md); the issue that builds them adds the routes."""
+"""JSON routes for saved rockets, sites and plans, stage-2 assessments and the decision
+record (API.md). Writes need the token when one is set (app/web/auth.py); reads are open.
+
+Sync routes run in FastAPI's thread pool, each store call on its own connection; the
+assessment runs on the simulation runner like ``POST /api/v1/assess``.
+"""
 
 from __future__ import annotations
 
-from fastapi import APIRouter
+import importlib
+from typing import Any
+
+from fastapi import APIRouter, Query, Request, Response
+from fastapi.concurrency import run_in_threadpool
+
+from app import MODEL_VERSION
+from app.errors import NotFound, PlanError
+from app.schemas.plan import Plan, Rocket
+from app.schemas.store import (
+    AssessmentIn,
+    AssessmentOut,
+    DecisionIn,
+    DecisionOut,
+    PlanOut,
+    PlanSummary,
+    RecordOut,
+    RerunOut,
+    RocketOut,
+    SiteIn,
+    SiteOut,
+)
+from app.services import plans as service
+from app.store import AssessmentRow, Conflict, RocketRow, SiteRow, Store, canonical_json
+from app.web.auth import ApiWrite
+from app.web.deps import RunnerDep, SettingsDep, StoreDep, check_sample_cap
 
 router = APIRouter(prefix="/api/v1", tags=["plans"])
+
+
+def _rocket_out(row: RocketRow) -> RocketOut:
+    return RocketOut(id=row.id, name=row.name, created_at=row.created_at, rocket=row.rocket)
+
+
+def _site_out(row: SiteRow) -> SiteOut:
+    return SiteOut(
+        id=row.id, name=row.name, created_at=row.created_at, site=row.site, features=row.features
+    )
+
+
+# -- rockets and sites -------------------------------------------------------------------
+
+
+@router.post("/rockets", status_code=201, dependencies=[ApiWrite])
+def create_rocket(rocket: Rocket, store: StoreDep) -> RocketOut:
+    data = rocket.model_dump(mode="json", exclude_none=True)
+    return _rocket_out(store.add_rocket(rocket.name or "rocket", data))
+
+
+@router.get("/rockets")
+def list_rockets(store: StoreDep) -> list[RocketOut]:
+    return [_rocket_out(r) for r in store.list_rockets()]
+
+
+@router.get("/rockets/{rocket_id}")
+def read_rocket(rocket_id: str, store: StoreDep) -> RocketOut:
+    row = store.get_rocket(rocket_id)
+    if row is None:
+        raise NotFound(f"no saved rocket {rocket_id}")
+    return _rocket_out(row)
+
+
+@router.post("/sites", status_code=201, dependencies=[ApiWrite])
+def create_site(body: SiteIn, store: StoreDep) -> SiteOut:
+    site = body.site.model_dump(mode="json", exclude_none=True)
+    return _site_out(store.add_site(body.site.name, site, body.features))
+
+
+@router.get("/sites")
+def list_sites(store: StoreDep) -> list[SiteOut]:
+    return [_site_out(s) for s in store.list_sites()]
+
+
+@router.get("/sites/{site_id}")
+def read_site(site_id: str, store: StoreDep) -> SiteOut:
+    row = store.get_site(site_id)
+    if row is None:
+        raise NotFound(f"no saved site {site_id}")
+    return _site_out(row)
+
+
+# -- plans -------------------------------------------------------------------------------
+
+
+@router.post("/plans", status_code=201, dependencies=[ApiWrite])
+def create_plan(
+    plan: Plan,
+    store: StoreDep,
+    name: str | None = Query(default=None, min_length=1, max_length=200),
+) -> PlanOut:
+    """Save a plan (stage 1). ``?name=`` names it; by default "<rocket> at <site>"."""
+    row = store.add_plan(name or service.default_plan_name(plan), service.plan_json(plan))
+    return service.plan_out(row)
+
+
+@router.get("/plans")
+def list_plans(store: StoreDep) -> list[PlanSummary]:
+    return [service.plan_summary(p) for p in store.list_plans()]
+
+
+@router.get("/plans/{plan_id}")
+def read_plan(plan_id: str, store: StoreDep) -> PlanOut:
+    return service.plan_out(service.require_plan(store, plan_id))
+
+
+@router.get("/plans/{plan_id}/record")
+def read_record(plan_id: str, store: StoreDep) -> RecordOut:
+    return service.record(store, plan_id)
+
+
+@router.get("/plans/{plan_id}/export")
+def export_plan(plan_id: str, store: StoreDep) -> Response:
+    body = service.export_plan(store, plan_id)
+    headers = {"Content-Disposition": f'attachment; filename="rso-plan-{plan_id}.json"'}
+    return Response(canonical_json(body), media_type="application/json", headers=headers)
+
+
+@router.post("/plans/import", status_code=201, dependencies=[ApiWrite])
+async def import_plan(request: Request, store: StoreDep, settings: SettingsDep) -> PlanOut:
+    """One export document in; all of it is written in one transaction, or nothing."""
+    content_type = request.headers.get("content-type", "").split(";")[0].strip().lower()
+    if content_type != "application/json":
+        raise PlanError.single("content-type", "send the export as application/json")
+    raw = await request.body()
+    if len(raw) > settings.max_upload_bytes:
+        raise PlanError.single(
+            "body", f"{len(raw)} bytes is above this server's limit of {settings.max_upload_bytes}"
+        )
+    doc = service.parse_export(raw)
+    try:
+        row = await run_in_threadpool(store.import_plan, doc)
+    except Conflict as exc:
+        raise PlanError.single("motors", str(exc)) from exc
+    return service.plan_out(row)
+
+
+# -- stage 2 and decisions ---------------------------------------------------------------
+
+
+@router.post("/plans/{plan_id}/assessments", status_code=201, dependencies=[ApiWrite])
+async def create_assessment(
+    plan_id: str,
+    body: AssessmentIn,
+    store: StoreDep,
+    runner: RunnerDep,
+    settings: SettingsDep,
+) -> AssessmentOut:
+    """The saved plan with the day's wind, run through the assess model and kept."""
+    saved = await run_in_threadpool(service.require_plan, store, plan_id)
+    plan = service.assessment_input(saved.plan, body)
+    check_sample_cap(plan, settings)
+    answer = await runner.run(service.run_input, plan)
+    row = await run_in_threadpool(
+        store.add_assessment, plan_id, service.new_assessment(plan, answer)
+    )
+    return service.assessment_out(row)
+
+
+@router.get("/assessments/{assessment_id}")
+def read_assessment(assessment_id: str, store: StoreDep) -> AssessmentOut:
+    return service.assessment_out(service.require_assessment(store, assessment_id))
+
+
+@router.get("/assessments/{assessment_id}/rerun")
+async def rerun_assessment(assessment_id: str, store: StoreDep, runner: RunnerDep) -> RerunOut:
+    """Run the stored input again with its seed: is the answer the same, byte for byte?"""
+    row = await run_in_threadpool(service.require_assessment, store, assessment_id)
+    identical, _fresh = await runner.run(service.rerun, row)
+    return RerunOut(
+        assessment_id=row.id,
+        identical=identical,
+        stored_model_version=row.model_version,
+        model_version=MODEL_VERSION,
+    )
+
+
+@router.post("/assessments/{assessment_id}/decisions", status_code=201, dependencies=[ApiWrite])
+def record_decision(assessment_id: str, body: DecisionIn, store: StoreDep) -> DecisionOut:
+    """Append a go / no-go. A change of mind is a new decision naming the one it supersedes."""
+    try:
+        row = store.add_decision(
+            assessment_id, body.status, body.name, body.role, body.note, body.supersedes
+        )
+    except LookupError as exc:
+        raise NotFound(f"no assessment {assessment_id}") from exc
+    except Conflict as exc:
+        raise PlanError.single("supersedes", str(exc)) from exc
+    return service.decision_out(row)
+
+
+# -- zones -------------------------------------------------------------------------------
+
+
+def _zones(row: AssessmentRow) -> tuple[Any, Any]:
+    assess = importlib.import_module("app.services.assess")
+    answer = assess.AssessAnswer.model_validate(row.answer)
+    return assess, answer
+
+
+def _latest(store: Store, plan_id: str) -> AssessmentRow:
+    service.require_plan(store, plan_id)
+    row = store.latest_assessment(plan_id)
+    if row is None:
+        raise NotFound(f"plan {plan_id} has no assessment yet (POST .../assessments first)")
+    return row
+
+
+def _geojson(row: AssessmentRow) -> Response:
+    assess, answer = _zones(row)
+    body = canonical_json(assess.zones_geojson(answer))
+    return Response(body, media_type="application/geo+json")
+
+
+def _kml(row: AssessmentRow) -> Response:
+    assess, answer = _zones(row)
+    return Response(assess.zones_kml(answer), media_type="application/vnd.google-earth.kml+xml")
+
+
+@router.get("/plans/{plan_id}/zones.geojson")
+def plan_zones_geojson(plan_id: str, store: StoreDep) -> Response:
+    """The zones of the plan's latest assessment."""
+    return _geojson(_latest(store, plan_id))
+
+
+@router.get("/plans/{plan_id}/zones.kml")
+def plan_zones_kml(plan_id: str, store: StoreDep) -> Response:
+    return _kml(_latest(store, plan_id))
+
+
+@router.get("/assessments/{assessment_id}/zones.geojson")
+def assessment_zones_geojson(assessment_id: str, store: StoreDep) -> Response:
+    return _geojson(service.require_assessment(store, assessment_id))
+
+
+@router.get("/assessments/{assessment_id}/zones.kml")
+def assessment_zones_kml(assessment_id: str, store: StoreDep) -> Response:
+    return _kml(service.require_assessment(store, assessment_id))

@@ -1,0 +1,180 @@
+"""Requests and answers of the saved-plan API (API.md): separate in and out models.
+
+In-models are strict and reject unknown keys like the plan; out-models describe what the
+store gives back. The export document is versioned (:data:`EXPORT_FORMAT_VERSION`).
+"""
+
+from __future__ import annotations
+
+from typing import Any, Literal
+
+from pydantic import BaseModel, Field
+
+from app.schemas.plan import IsoDatetime, Plan, Site, StrictModel, Wind
+
+EXPORT_FORMAT = "rso-planner/plan-export"
+EXPORT_FORMAT_VERSION = 1
+
+Name = Field(min_length=1, max_length=200)
+
+
+# -- in ----------------------------------------------------------------------------------
+
+
+class SiteIn(StrictModel):
+    """A saved site: the plan's ``site`` block and its ``features`` (houses, roads...)."""
+
+    site: Site
+    features: dict[str, Any] | None = Field(
+        default=None, description="GeoJSON FeatureCollection of the site's features"
+    )
+
+
+class AssessmentIn(StrictModel):
+    """Stage 2: the day's wind (and launch time) applied to a saved plan."""
+
+    wind: Wind
+    launch_time: IsoDatetime | None = None
+
+
+class DecisionIn(StrictModel):
+    status: Literal["go", "no_go"]
+    name: str = Field(min_length=1, max_length=200, pattern=r"\S")
+    role: str = Field(min_length=1, max_length=200, pattern=r"\S")
+    note: str = Field(default="", max_length=10_000)
+    supersedes: str | None = Field(default=None, max_length=100)
+
+
+# -- out ---------------------------------------------------------------------------------
+
+
+class RocketOut(BaseModel):
+    id: str
+    name: str
+    created_at: str
+    rocket: dict[str, Any]
+
+
+class SiteOut(BaseModel):
+    id: str
+    name: str
+    created_at: str
+    site: dict[str, Any]
+    features: dict[str, Any] | None
+
+
+class PlanSummary(BaseModel):
+    id: str
+    name: str
+    created_at: str
+    imported_from: str | None
+    imported_at: str | None
+    assessments: int
+
+
+class PlanOut(PlanSummary):
+    plan: dict[str, Any]
+
+
+class AssessmentSummary(BaseModel):
+    id: str
+    plan_id: str
+    created_at: str
+    launch_time: str | None
+    wind_source: str | None
+    valid_from: str | None
+    valid_to: str | None
+    seed: int
+    model_version: str
+    model_status: str | None = Field(description="the model's decision: go, no_go, judgement")
+
+
+class AssessmentOut(AssessmentSummary):
+    wind: dict[str, Any]
+    answer: dict[str, Any]
+
+
+class DecisionOut(BaseModel):
+    id: str
+    assessment_id: str
+    status: Literal["go", "no_go"]
+    name: str
+    role: str
+    note: str
+    supersedes: str | None
+    recorded_at: str
+    superseded_by: str | None = None
+
+
+class RecordOut(BaseModel):
+    """A plan's record, oldest first; ``current`` is the decision nothing supersedes."""
+
+    plan: PlanSummary
+    assessments: list[AssessmentSummary]
+    decisions: list[DecisionOut]
+    current_decision: DecisionOut | None
+
+
+class RerunOut(BaseModel):
+    assessment_id: str
+    identical: bool
+    stored_model_version: str
+    model_version: str
+
+
+# -- the export document -----------------------------------------------------------------
+
+
+class ExportedPlan(StrictModel):
+    id: str = Field(min_length=1, max_length=100)
+    name: str = Field(min_length=1, max_length=200)
+    created_at: str = Field(min_length=1, max_length=40)
+    plan: Plan
+
+
+class ExportedAssessment(StrictModel):
+    id: str = Field(min_length=1, max_length=100)
+    created_at: str = Field(min_length=1, max_length=40)
+    launch_time: str | None
+    wind: Wind
+    wind_source: str | None
+    valid_from: str | None
+    valid_to: str | None
+    seed: int
+    model_version: str
+    model_status: str | None
+    input: Plan
+    answer: dict[str, Any]
+
+
+class ExportedDecision(StrictModel):
+    id: str = Field(min_length=1, max_length=100)
+    assessment_id: str = Field(min_length=1, max_length=100)
+    status: Literal["go", "no_go"]
+    name: str = Field(min_length=1, max_length=200)
+    role: str = Field(min_length=1, max_length=200)
+    note: str = Field(max_length=10_000)
+    supersedes: str | None
+    recorded_at: str = Field(min_length=1, max_length=40)
+
+
+class ExportedMotor(StrictModel):
+    id: str = Field(min_length=1, max_length=100)
+    designation: str
+    eng: str
+    created_at: str
+
+
+class ExportDocument(StrictModel):
+    """One plan with everything it rests on. ``checksum`` is the SHA-256 of the canonical
+    JSON of the document without it, so a damaged or hand-edited file is caught."""
+
+    format: Literal["rso-planner/plan-export"]
+    format_version: Literal[1]
+    exported_at: str
+    app_version: str
+    checksum: str
+    plan: ExportedPlan
+    assessments: list[ExportedAssessment]
+    decisions: list[ExportedDecision]
+    motors: list[ExportedMotor] = Field(default_factory=list)

@@ -1,0 +1,376 @@
+"""Saved plans: stage-2 assessments, the record, export and import.
+
+The one place that wires the store to the assess service. An assessment keeps the exact
+plan it ran (``input``: the saved plan with the day's ``wind`` and ``launch_time``), the
+seed and the model version, so :func:`rerun` can show the stored answer is reproduced byte
+for byte. An export is one JSON document with a format version and a checksum; an import
+checks all of it first and then writes it in one transaction.
+"""
+
+from __future__ import annotations
+
+import copy
+import hashlib
+import importlib
+import json
+from datetime import UTC, datetime
+from typing import Any
+
+from pydantic import ValidationError
+
+from app import MODEL_VERSION, __version__
+from app.errors import FieldError, NotFound, PlanError
+from app.schemas.plan import Plan, Wind
+from app.schemas.store import (
+    EXPORT_FORMAT,
+    EXPORT_FORMAT_VERSION,
+    AssessmentIn,
+    AssessmentOut,
+    AssessmentSummary,
+    DecisionOut,
+    ExportDocument,
+    PlanOut,
+    PlanSummary,
+    RecordOut,
+)
+from app.store import (
+    AssessmentRow,
+    DecisionRow,
+    ImportedPlan,
+    MotorRow,
+    NewAssessment,
+    PlanRow,
+    Store,
+    canonical_json,
+    now_utc,
+)
+from app.web.errors import field_errors_from_pydantic
+
+
+def _assess() -> Any:
+    # Imported when used: the assess service is another module's work and is heavy.
+    return importlib.import_module("app.services.assess")
+
+
+def _iso(moment: datetime | None) -> str | None:
+    return None if moment is None else moment.isoformat().replace("+00:00", "Z")
+
+
+def plan_json(plan: Plan) -> dict[str, Any]:
+    """The plan as stored: every default filled in, so a later default change cannot
+    change what a saved plan means."""
+    data: dict[str, Any] = plan.model_dump(mode="json", exclude_none=True)
+    return data
+
+
+def default_plan_name(plan: Plan) -> str:
+    rocket = plan.rocket.name or "rocket"
+    return f"{rocket} at {plan.site.name}"[:200]
+
+
+# -- reads ----------------------------------------------------------------------------
+
+
+def plan_summary(row: PlanRow) -> PlanSummary:
+    return PlanSummary(
+        id=row.id,
+        name=row.name,
+        created_at=row.created_at,
+        imported_from=row.imported_from,
+        imported_at=row.imported_at,
+        assessments=row.assessment_count,
+    )
+
+
+def plan_out(row: PlanRow) -> PlanOut:
+    return PlanOut(**plan_summary(row).model_dump(), plan=row.plan)
+
+
+def assessment_summary(row: AssessmentRow) -> AssessmentSummary:
+    return AssessmentSummary(
+        id=row.id,
+        plan_id=row.plan_id,
+        created_at=row.created_at,
+        launch_time=row.launch_time,
+        wind_source=row.wind_source,
+        valid_from=row.valid_from,
+        valid_to=row.valid_to,
+        seed=row.seed,
+        model_version=row.model_version,
+        model_status=row.model_status,
+    )
+
+
+def assessment_out(row: AssessmentRow) -> AssessmentOut:
+    return AssessmentOut(**assessment_summary(row).model_dump(), wind=row.wind, answer=row.answer)
+
+
+def decision_out(row: DecisionRow, superseded_by: str | None = None) -> DecisionOut:
+    return DecisionOut(
+        id=row.id,
+        assessment_id=row.assessment_id,
+        status=row.status,  # type: ignore[arg-type]
+        name=row.name,
+        role=row.role,
+        note=row.note,
+        supersedes=row.supersedes,
+        recorded_at=row.recorded_at,
+        superseded_by=superseded_by,
+    )
+
+
+def require_plan(store: Store, plan_id: str) -> PlanRow:
+    row = store.get_plan(plan_id)
+    if row is None:
+        raise NotFound(f"no saved plan {plan_id}")
+    return row
+
+
+def require_assessment(store: Store, assessment_id: str) -> AssessmentRow:
+    row = store.get_assessment(assessment_id)
+    if row is None:
+        raise NotFound(f"no assessment {assessment_id}")
+    return row
+
+
+def record(store: Store, plan_id: str) -> RecordOut:
+    """The plan's assessments and decisions, oldest first, and the decision in force."""
+    plan = require_plan(store, plan_id)
+    decisions = store.list_decisions(plan_id)
+    superseded_by = {d.supersedes: d.id for d in decisions if d.supersedes is not None}
+    outs = [decision_out(d, superseded_by.get(d.id)) for d in decisions]
+    current = [d for d in outs if d.superseded_by is None]
+    return RecordOut(
+        plan=plan_summary(plan),
+        assessments=[assessment_summary(a) for a in store.list_assessments(plan_id)],
+        decisions=outs,
+        # The latest decision nothing supersedes is the one in force.
+        current_decision=current[-1] if current else None,
+    )
+
+
+# -- stage 2 --------------------------------------------------------------------------
+
+
+def assessment_input(saved_plan: dict[str, Any], day: AssessmentIn) -> Plan:
+    """The saved plan with the day's wind and, if given, the launch time."""
+    data = copy.deepcopy(saved_plan)
+    data["wind"] = day.wind.model_dump(mode="json", exclude_none=True)
+    if day.launch_time is not None:
+        launch = day.launch_time
+        # A time without a zone (a datetime-local field) is read as UTC, as the page says.
+        if launch.tzinfo is None:
+            launch = launch.replace(tzinfo=UTC)
+        data["flight"]["launch_time"] = _iso(launch)
+    try:
+        return Plan.model_validate(data)
+    except ValidationError as exc:
+        raise PlanError(field_errors_from_pydantic(exc.errors())) from exc
+
+
+def run_input(plan: Plan) -> dict[str, Any]:
+    """Run the assess service; the answer as JSON data."""
+    answer = _assess().run(plan)
+    data: dict[str, Any] = json.loads(answer.model_dump_json())
+    return data
+
+
+def new_assessment(plan: Plan, answer: dict[str, Any]) -> NewAssessment:
+    wind: Wind | None = plan.wind
+    assert wind is not None
+    decision = answer.get("decision")
+    status = decision.get("status") if isinstance(decision, dict) else None
+    return NewAssessment(
+        wind=wind.model_dump(mode="json", exclude_none=True),
+        wind_source=wind.source,
+        valid_from=_iso(wind.valid_from),
+        valid_to=_iso(wind.valid_to),
+        launch_time=_iso(plan.flight.launch_time),
+        input=plan_json(plan),
+        answer=answer,
+        model_status=status if isinstance(status, str) else None,
+        seed=plan.simulation.seed,
+        model_version=MODEL_VERSION,
+    )
+
+
+def rerun(row: AssessmentRow) -> tuple[bool, str]:
+    """Run a stored assessment's input again; whether the answer is the same bytes."""
+    plan = Plan.model_validate(row.input)
+    fresh = canonical_json(run_input(plan))
+    return fresh == row.answer_json, fresh
+
+
+# -- export and import ----------------------------------------------------------------
+
+
+def _checksum(body: dict[str, Any]) -> str:
+    content = {k: v for k, v in body.items() if k != "checksum"}
+    return hashlib.sha256(canonical_json(content).encode("utf-8")).hexdigest()
+
+
+def export_plan(store: Store, plan_id: str) -> dict[str, Any]:
+    """One JSON document: the plan, all its assessments and decisions, the motors it uses."""
+    plan = require_plan(store, plan_id)
+    assessments = store.list_assessments(plan_id)
+    motor_ids = {
+        m["motor_id"]
+        for p in [plan.plan, *(a.input for a in assessments)]
+        if isinstance(m := p.get("motor"), dict) and m.get("motor_id")
+    }
+    motors = [row for mid in sorted(motor_ids) if (row := store.get_motor_row(mid)) is not None]
+    body: dict[str, Any] = {
+        "format": EXPORT_FORMAT,
+        "format_version": EXPORT_FORMAT_VERSION,
+        "exported_at": now_utc(),
+        "app_version": __version__,
+        "plan": {
+            "id": plan.id,
+            "name": plan.name,
+            "created_at": plan.created_at,
+            "plan": plan.plan,
+        },
+        "assessments": [
+            {
+                "id": a.id,
+                "created_at": a.created_at,
+                "launch_time": a.launch_time,
+                "wind": a.wind,
+                "wind_source": a.wind_source,
+                "valid_from": a.valid_from,
+                "valid_to": a.valid_to,
+                "seed": a.seed,
+                "model_version": a.model_version,
+                "model_status": a.model_status,
+                "input": a.input,
+                "answer": a.answer,
+            }
+            for a in assessments
+        ],
+        "decisions": [
+            {
+                "id": d.id,
+                "assessment_id": d.assessment_id,
+                "status": d.status,
+                "name": d.name,
+                "role": d.role,
+                "note": d.note,
+                "supersedes": d.supersedes,
+                "recorded_at": d.recorded_at,
+            }
+            for d in store.list_decisions(plan_id)
+        ],
+        "motors": [
+            {"id": m.id, "designation": m.designation, "eng": m.eng, "created_at": m.created_at}
+            for m in motors
+        ],
+    }
+    body["checksum"] = _checksum(body)
+    return body
+
+
+def parse_export(raw: bytes) -> ImportedPlan:
+    """Check an export document completely; raise PlanError saying what is wrong."""
+    try:
+        data = json.loads(raw)
+    except (UnicodeDecodeError, json.JSONDecodeError) as exc:
+        where = (
+            f" at line {exc.lineno} column {exc.colno}"
+            if isinstance(exc, json.JSONDecodeError)
+            else ""
+        )
+        msg = exc.msg if isinstance(exc, json.JSONDecodeError) else "not UTF-8"
+        raise PlanError.single(
+            "body", f"not a JSON document ({msg}{where}): damaged file?"
+        ) from exc
+    if not isinstance(data, dict):
+        raise PlanError.single("body", "an export is a JSON object; this is not one")
+    if data.get("format") != EXPORT_FORMAT:
+        raise PlanError.single(
+            "format", f"not an RSO Planner plan export (expected format {EXPORT_FORMAT!r})"
+        )
+    version = data.get("format_version")
+    if version != EXPORT_FORMAT_VERSION:
+        raise PlanError.single(
+            "format_version",
+            f"this file is export format version {version!r}; this program reads version "
+            f"{EXPORT_FORMAT_VERSION} only",
+        )
+    if data.get("checksum") != _checksum(data):
+        raise PlanError.single(
+            "checksum",
+            "the content does not match its checksum: the file is damaged or was edited",
+        )
+    try:
+        doc = ExportDocument.model_validate(data)
+    except ValidationError as exc:
+        raise PlanError(field_errors_from_pydantic(exc.errors())) from exc
+    _check_references(doc)
+    assessments = [
+        (
+            a.id,
+            NewAssessment(
+                wind=raw_a["wind"],
+                wind_source=a.wind_source,
+                valid_from=a.valid_from,
+                valid_to=a.valid_to,
+                launch_time=a.launch_time,
+                input=raw_a["input"],
+                answer=raw_a["answer"],
+                model_status=a.model_status,
+                seed=a.seed,
+                model_version=a.model_version,
+                created_at=a.created_at,
+            ),
+        )
+        for a, raw_a in zip(doc.assessments, data["assessments"], strict=True)
+    ]
+    return ImportedPlan(
+        name=doc.plan.name,
+        plan=data["plan"]["plan"],
+        created_at=doc.plan.created_at,
+        original_id=doc.plan.id,
+        assessments=assessments,
+        decisions=[DecisionRow(**d.model_dump()) for d in doc.decisions],
+        motors=[MotorRow(**m.model_dump()) for m in doc.motors],
+    )
+
+
+def _check_references(doc: ExportDocument) -> None:
+    errors: list[FieldError] = []
+    assessment_ids = [a.id for a in doc.assessments]
+    if len(set(assessment_ids)) != len(assessment_ids):
+        errors.append(FieldError("assessments", "two assessments have the same id"))
+    seen: set[str] = set()
+    superseded: set[str] = set()
+    for i, d in enumerate(doc.decisions):
+        where = f"decisions.{i}"
+        if d.id in seen:
+            errors.append(FieldError(f"{where}.id", f"{d.id} appears twice"))
+        if d.assessment_id not in assessment_ids:
+            errors.append(
+                FieldError(f"{where}.assessment_id", f"no assessment {d.assessment_id} in file")
+            )
+        if d.supersedes is not None:
+            if d.supersedes not in seen:
+                errors.append(
+                    FieldError(
+                        f"{where}.supersedes",
+                        f"{d.supersedes} is not an earlier decision of this file",
+                    )
+                )
+            elif d.supersedes in superseded:
+                errors.append(
+                    FieldError(f"{where}.supersedes", f"{d.supersedes} is superseded twice")
+                )
+            superseded.add(d.supersedes)
+        seen.add(d.id)
+    motor_ids = {m.id for m in doc.motors}
+    for i, a in enumerate(doc.assessments):
+        motor = a.input.motor
+        if motor is not None and motor.motor_id is not None and motor.motor_id not in motor_ids:
+            errors.append(
+                FieldError(f"assessments.{i}.input.motor.motor_id", "motor not in the file")
+            )
+    if errors:
+        raise PlanError(errors)

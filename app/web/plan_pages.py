@@ -1,0 +1,339 @@
+"""Pages for saved plans: the list, a plan with its history, a printable data pack.
+
+Every page has a JSON twin built by the same function (``/plans`` and ``/plans.json``,
+``/plans/{id}`` and ``/plans/{id}.json``, ``/assessments/{id}/datapack`` and
+``.../datapack.json``). The page forms (save, import, assess, decide) post here, carry a
+CSRF token and, with a token configured, need a login (app/web/auth.py).
+"""
+
+from __future__ import annotations
+
+import importlib
+import json
+from typing import Any
+
+from fastapi import APIRouter, Request
+from fastapi.concurrency import run_in_threadpool
+from fastapi.responses import HTMLResponse, RedirectResponse, Response
+from pydantic import ValidationError
+from starlette.datastructures import FormData, UploadFile
+
+from app.errors import FieldError, PlanError
+from app.schemas.plan import Plan, Wind
+from app.schemas.store import AssessmentIn
+from app.services import plans as service
+from app.store import AssessmentRow, Conflict, PlanRow, Store
+from app.web.auth import check_page_write, render_form_page
+from app.web.deps import RunnerDep, SettingsDep, StoreDep, check_sample_cap
+from app.web.errors import field_errors_from_pydantic
+
+router = APIRouter(tags=["pages"])
+
+WIND_FORMATS = {
+    "json": "a wind block as JSON (as POST /api/v1/wind/parse gives)",
+    "f214": "Met Office F214 text",
+    "fb": "US winds aloft (FB) bulletin",
+    "wyoming": "Wyoming sounding (text list)",
+    "wyoming_csv": "Wyoming sounding (CSV)",
+    "csv": "CSV wind profile",
+}
+
+
+# -- the data of each page (the JSON twin is exactly this) -------------------------------
+
+
+def plans_data(store: Store) -> dict[str, Any]:
+    return {"plans": [service.plan_summary(p).model_dump() for p in store.list_plans()]}
+
+
+def plan_data(store: Store, plan_id: str) -> dict[str, Any]:
+    row = service.require_plan(store, plan_id)
+    record = service.record(store, plan_id)
+    return {
+        "plan": service.plan_out(row).model_dump(),
+        "record": record.model_dump(),
+    }
+
+
+def datapack_data(store: Store, assessment_id: str) -> dict[str, Any]:
+    row = service.require_assessment(store, assessment_id)
+    plan = service.require_plan(store, row.plan_id)
+    record = service.record(store, row.plan_id)
+    return {
+        "plan": service.plan_summary(plan).model_dump(),
+        "assessment": service.assessment_out(row).model_dump(),
+        "decisions": [d.model_dump() for d in record.decisions if d.assessment_id == row.id],
+        "figures": _figures(row),
+    }
+
+
+def _number(value: Any, unit: str, digits: int = 0) -> str | None:
+    if isinstance(value, int | float) and not isinstance(value, bool):
+        return f"{value:,.{digits}f} {unit}".strip()
+    return None
+
+
+def _figures(row: AssessmentRow) -> list[dict[str, str]]:
+    """The numbers a data pack prints, found in the stored answer (absent ones are left
+    out, never invented)."""
+    answer = row.answer
+    plan = row.input
+    drift = answer.get("drift") or {}
+    ballistic = answer.get("ballistic") or {}
+    mean = drift.get("mean_landing") or {}
+    candidates: list[tuple[str, str | None]] = [
+        ("Site", plan.get("site", {}).get("name")),
+        ("Apogee", _number(plan.get("flight", {}).get("apogee_m_agl"), "m AGL")),
+        ("Launch angle", _number(plan.get("flight", {}).get("launch_angle_deg"), "deg", 1)),
+        ("Launch time", row.launch_time),
+        ("Wind source", row.wind_source),
+        ("Wind valid", _validity(row)),
+        ("Monte Carlo samples", _number(drift.get("samples"), "")),
+        ("Seed", str(row.seed)),
+        ("Model version", row.model_version),
+        ("Mean landing range", _number(mean.get("range_m"), "m")),
+        ("Mean landing bearing", _number(mean.get("bearing_deg"), "deg")),
+        ("Ballistic expected range", _number(ballistic.get("expected_range_m"), "m")),
+        ("Ballistic maximum range", _number(ballistic.get("max_range_m"), "m")),
+        ("Ballistic method", ballistic.get("method")),
+        ("Model decision", row.model_status),
+    ]
+    return [{"label": k, "value": v} for k, v in candidates if v]
+
+
+def _validity(row: AssessmentRow) -> str | None:
+    if row.valid_from is None and row.valid_to is None:
+        return None
+    return f"{row.valid_from or '?'} to {row.valid_to or '?'}"
+
+
+def _zones_table(answer: dict[str, Any]) -> list[dict[str, str]]:
+    zones = answer.get("zones") or {}
+    rows = []
+    for colour in ("green", "blue", "amber", "red"):
+        zone = zones.get(colour)
+        if not isinstance(zone, dict):
+            continue
+        size = _number(zone.get("radius_m"), "m radius") or _number(
+            zone.get("semi_major_m"), "m semi-major"
+        )
+        rows.append({"zone": colour, "size": size or "see the zones file"})
+    return rows
+
+
+def _findings(answer: dict[str, Any]) -> list[dict[str, Any]]:
+    decision = answer.get("decision") or {}
+    findings = decision.get("findings") or []
+    return [f for f in findings if isinstance(f, dict)]
+
+
+def _wants_json(request: Request) -> bool:
+    accept = request.headers.get("accept", "")
+    return "application/json" in accept and "text/html" not in accept
+
+
+# -- list and import ---------------------------------------------------------------------
+
+
+def _plans_page(
+    request: Request, store: Store, errors: list[FieldError] | None = None, status: int = 200
+) -> Response:
+    data = plans_data(store)
+    if _wants_json(request):
+        return _json(data)
+    context = {"active": "plans", **data, "errors": errors or []}
+    return render_form_page(request, "plans.html", context, status)
+
+
+def _json(data: dict[str, Any], status: int = 200) -> Response:
+    return Response(json.dumps(data), status, media_type="application/json")
+
+
+@router.get("/plans.json")
+def plans_json(store: StoreDep) -> Response:
+    return _json(plans_data(store))
+
+
+@router.get("/plans", response_class=HTMLResponse)
+def plans_page(request: Request, store: StoreDep) -> Response:
+    return _plans_page(request, store)
+
+
+@router.post("/plans", response_class=HTMLResponse)
+async def save_plan_form(request: Request, store: StoreDep) -> Response:
+    """Save a plan from a page: a ``plan`` field with its JSON (the results page's plan)."""
+    form = await request.form()
+    check_page_write(request, form)
+    try:
+        plan = _plan_from_form(form)
+        name = _text(form, "name") or service.default_plan_name(plan)
+    except PlanError as exc:
+        return _plans_page(request, store, exc.errors, 422)
+    row = await run_in_threadpool(store.add_plan, name[:200], service.plan_json(plan))
+    return RedirectResponse(f"/plans/{row.id}", 303)
+
+
+@router.post("/plans/import", response_class=HTMLResponse)
+async def import_plan_form(request: Request, store: StoreDep) -> Response:
+    form = await request.form()
+    check_page_write(request, form)
+    upload = form.get("file")
+    try:
+        if not isinstance(upload, UploadFile):
+            raise PlanError.single("file", "choose an exported plan file (.json)")
+        doc = service.parse_export(await upload.read())
+        row = await run_in_threadpool(store.import_plan, doc)
+    except PlanError as exc:
+        return _plans_page(request, store, exc.errors, 422)
+    except Conflict as exc:
+        return _plans_page(request, store, [FieldError("file", str(exc))], 422)
+    return RedirectResponse(f"/plans/{row.id}", 303)
+
+
+def _text(form: FormData, key: str) -> str:
+    value = form.get(key)
+    return value.strip() if isinstance(value, str) else ""
+
+
+def _plan_from_form(form: FormData) -> Plan:
+    text = _text(form, "plan")
+    if not text:
+        raise PlanError.single("plan", "no plan was sent")
+    try:
+        return Plan.model_validate(json.loads(text))
+    except json.JSONDecodeError as exc:
+        raise PlanError.single("plan", f"not JSON: {exc.msg}") from exc
+    except ValidationError as exc:
+        raise PlanError(field_errors_from_pydantic(exc.errors())) from exc
+
+
+# -- one plan ----------------------------------------------------------------------------
+
+
+def _plan_page(
+    request: Request,
+    store: Store,
+    plan_id: str,
+    errors: list[FieldError] | None = None,
+    status: int = 200,
+    form: dict[str, str] | None = None,
+) -> Response:
+    data = plan_data(store, plan_id)
+    if _wants_json(request):
+        return _json(data)
+    context = {
+        "active": "plans",
+        **data,
+        "errors": errors or [],
+        "form": form or {},
+        "wind_formats": WIND_FORMATS,
+    }
+    return render_form_page(request, "plan.html", context, status)
+
+
+@router.get("/plans/{plan_id}.json")
+def plan_json(plan_id: str, store: StoreDep) -> Response:
+    return _json(plan_data(store, plan_id))
+
+
+@router.get("/plans/{plan_id}", response_class=HTMLResponse)
+def plan_page(plan_id: str, request: Request, store: StoreDep) -> Response:
+    return _plan_page(request, store, plan_id)
+
+
+def _wind_from_form(form: FormData) -> Wind:
+    fmt = _text(form, "wind_format") or "json"
+    text = _text(form, "wind_text")
+    if fmt not in WIND_FORMATS:
+        raise PlanError.single("wind_format", f"{fmt!r} is not one of {', '.join(WIND_FORMATS)}")
+    if not text:
+        raise PlanError.single("wind_text", "paste the day's wind")
+    if fmt != "json":
+        wind_service = importlib.import_module("app.services.wind")
+        wind: Wind = wind_service.parse(fmt, text, _text(form, "station") or None)
+        return wind
+    try:
+        return Wind.model_validate(json.loads(text))
+    except json.JSONDecodeError as exc:
+        raise PlanError.single("wind_text", f"not JSON: {exc.msg}") from exc
+    except ValidationError as exc:
+        errors = field_errors_from_pydantic(exc.errors())
+        raise PlanError([FieldError(f"wind.{e.field}", e.message) for e in errors]) from exc
+
+
+@router.post("/plans/{plan_id}/assessments", response_class=HTMLResponse)
+async def assess_form(
+    plan_id: str, request: Request, store: StoreDep, runner: RunnerDep, settings: SettingsDep
+) -> Response:
+    form = await request.form()
+    check_page_write(request, form)
+    saved: PlanRow = await run_in_threadpool(service.require_plan, store, plan_id)
+    echo = {k: _text(form, k) for k in ("wind_format", "wind_text", "station", "launch_time")}
+    try:
+        wind = _wind_from_form(form)
+        launch = _text(form, "launch_time") or None
+        try:
+            day = AssessmentIn.model_validate({"wind": wind, "launch_time": launch})
+        except ValidationError as exc:
+            raise PlanError(field_errors_from_pydantic(exc.errors())) from exc
+        plan = service.assessment_input(saved.plan, day)
+        check_sample_cap(plan, settings)
+        answer = await runner.run(service.run_input, plan)
+    except PlanError as exc:
+        return _plan_page(request, store, plan_id, exc.errors, 422, echo)
+    row = await run_in_threadpool(
+        store.add_assessment, plan_id, service.new_assessment(plan, answer)
+    )
+    return RedirectResponse(f"/plans/{plan_id}#assessment-{row.id}", 303)
+
+
+@router.post("/assessments/{assessment_id}/decisions", response_class=HTMLResponse)
+async def decide_form(assessment_id: str, request: Request, store: StoreDep) -> Response:
+    form = await request.form()
+    check_page_write(request, form)
+    row = await run_in_threadpool(service.require_assessment, store, assessment_id)
+    status = _text(form, "status")
+    name, role, note = _text(form, "name"), _text(form, "role"), _text(form, "note")
+    supersedes = _text(form, "supersedes") or None
+    errors = []
+    if status not in ("go", "no_go"):
+        errors.append(FieldError("status", "choose go or no-go"))
+    if not name:
+        errors.append(FieldError("name", "the RSO's name is needed"))
+    if not role:
+        errors.append(FieldError("role", "the role is needed (for example RSO)"))
+    if not errors:
+        try:
+            await run_in_threadpool(
+                store.add_decision, assessment_id, status, name[:200], role[:200], note, supersedes
+            )
+        except Conflict as exc:
+            errors.append(FieldError("supersedes", str(exc)))
+    if errors:
+        echo = {"status": status, "name": name, "role": role, "note": note}
+        return _plan_page(request, store, row.plan_id, errors, 422, echo)
+    return RedirectResponse(f"/plans/{row.plan_id}#decisions", 303)
+
+
+# -- the data pack -----------------------------------------------------------------------
+
+
+@router.get("/assessments/{assessment_id}/datapack.json")
+def datapack_json(assessment_id: str, store: StoreDep) -> Response:
+    return _json(datapack_data(store, assessment_id))
+
+
+@router.get("/assessments/{assessment_id}/datapack", response_class=HTMLResponse)
+def datapack_page(assessment_id: str, request: Request, store: StoreDep) -> Response:
+    data = datapack_data(store, assessment_id)
+    if _wants_json(request):
+        return _json(data)
+    answer = data["assessment"]["answer"]
+    context = {
+        "active": "plans",
+        **data,
+        "zones": _zones_table(answer),
+        "findings": _findings(answer),
+        "warnings": (answer.get("drift") or {}).get("warnings") or [],
+    }
+    return render_form_page(request, "datapack.html", context)
