@@ -16,33 +16,20 @@ distance from the site, not the polygon.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 import shapely
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import NDArray
 from shapely.geometry import Point, Polygon
 from shapely.geometry.base import BaseGeometry
 from shapely.geometry.polygon import orient
 
+from app.physics.ellipses import Ellipse
 from app.physics.errors import ModelInputError
 
 VERTICES = 720
 ZONE_NAMES = ("green", "blue", "amber", "red")
-
-
-@dataclass(frozen=True)
-class Ellipse:
-    """An ellipse in local metres; the major axis points to ``major_axis_bearing_deg``.
-
-    The bearing is degrees true (clockwise from north), 0 <= b < 180.
-    """
-
-    center_east_m: float
-    center_north_m: float
-    semi_major_m: float
-    semi_minor_m: float
-    major_axis_bearing_deg: float
 
 
 @dataclass(frozen=True)
@@ -120,40 +107,6 @@ def ellipse_polygon(ellipse: Ellipse, vertices: int = VERTICES) -> Polygon:
     return orient(Polygon(np.column_stack([east, north])), sign=1.0)
 
 
-def probability_ellipse(east_m: ArrayLike, north_m: ArrayLike, probability: float) -> Ellipse:
-    """The ellipse of the sample covariance holding ``probability`` of a 2-D normal law.
-
-    Semi-axes are k * sqrt(lambda_i), lambda_i the eigenvalues of the sample covariance
-    and k = sqrt(-2 ln(1 - p)) (MODEL.md section 7: the 2-D scale), centred on the mean.
-
-    Parameters
-    ----------
-    east_m, north_m
-        Landing points from the launch site, metres (one per Monte Carlo sample).
-    probability
-        p in (0, 1).
-    """
-    if not 0.0 < probability < 1.0:
-        raise ModelInputError("probability", f"{probability} is not in (0, 1)")
-    points = np.column_stack([np.asarray(east_m, float), np.asarray(north_m, float)])
-    if points.shape[0] == 0 or not np.all(np.isfinite(points)):
-        raise ModelInputError("landing_points", "need finite landing points")
-    mean = points.mean(axis=0)
-    cov = np.cov(points, rowvar=False) if points.shape[0] > 1 else np.zeros((2, 2))
-    eigenvalues, eigenvectors = np.linalg.eigh(cov)
-    eigenvalues = np.clip(eigenvalues, 0.0, None)
-    k = math.sqrt(-2.0 * math.log(1.0 - probability))
-    major = eigenvectors[:, 1]
-    bearing = math.degrees(math.atan2(major[0], major[1])) % 180.0
-    return Ellipse(
-        center_east_m=float(mean[0]),
-        center_north_m=float(mean[1]),
-        semi_major_m=k * math.sqrt(float(eigenvalues[1])),
-        semi_minor_m=k * math.sqrt(float(eigenvalues[0])),
-        major_axis_bearing_deg=bearing,
-    )
-
-
 def green_zone(
     ellipse: Ellipse,
     margin_m: float = 0.0,
@@ -169,12 +122,10 @@ def green_zone(
     if not math.isfinite(margin_percent) or margin_percent < 0:
         raise ModelInputError("margin_percent", f"{margin_percent} is not a percentage >= 0")
     scale = 1.0 + margin_percent / 100.0
-    grown = Ellipse(
-        center_east_m=ellipse.center_east_m,
-        center_north_m=ellipse.center_north_m,
+    grown = replace(
+        ellipse,
         semi_major_m=ellipse.semi_major_m * scale,
         semi_minor_m=ellipse.semi_minor_m * scale,
-        major_axis_bearing_deg=ellipse.major_axis_bearing_deg,
     )
     polygon = ellipse_polygon(grown)
     if margin_m > 0:

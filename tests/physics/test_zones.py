@@ -11,15 +11,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from shapely.geometry import Point
 
+from app.physics.ellipses import Ellipse, Scatter
 from app.physics.errors import ModelInputError
-from app.physics.zones import (
-    Ellipse,
-    build_zones,
-    circle_zone,
-    ellipse_polygon,
-    green_zone,
-    probability_ellipse,
-)
+from app.physics.zones import build_zones, circle_zone, ellipse_polygon, green_zone
 
 
 def _ellipse_boundary(e: Ellipse, n: int = 5000) -> np.ndarray:
@@ -80,7 +74,8 @@ def test_ellipse_polygon_holds_the_ellipse_on_its_bearing(bearing: float) -> Non
     assert poly.exterior.is_ccw
 
 
-def test_probability_ellipse_of_gaussian_samples() -> None:
+def test_green_polygon_of_gaussian_samples_holds_p() -> None:
+    # the drift's probability ellipse (app.physics.ellipses) drawn by ellipse_polygon
     rng = np.random.default_rng(7)
     n = 40_000
     # sigma 300 m along bearing 60 deg, 100 m across it, centred at (1000, 2000)
@@ -89,18 +84,13 @@ def test_probability_ellipse_of_gaussian_samples() -> None:
     east = 1000 + along * math.sin(b) - across * math.cos(b)
     north = 2000 + along * math.cos(b) + across * math.sin(b)
     for p in (0.5, 0.95, 0.997):
-        e = probability_ellipse(east, north, p)
+        e = Scatter.of(east, north).probability_ellipse(p)
         k = math.sqrt(-2 * math.log(1 - p))
         assert e.semi_major_m == pytest.approx(300 * k, rel=0.02)
         assert e.semi_minor_m == pytest.approx(100 * k, rel=0.02)
         assert e.major_axis_bearing_deg == pytest.approx(60, abs=1)
         inside = shapely.contains_xy(ellipse_polygon(e), east, north).mean()
         assert inside == pytest.approx(p, abs=0.01)
-
-
-def test_probability_ellipse_refuses_bad_p() -> None:
-    with pytest.raises(ModelInputError):
-        probability_ellipse([0.0, 1.0], [0.0, 1.0], 1.0)
 
 
 def test_green_margin_in_metres_and_percent() -> None:
