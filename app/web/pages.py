@@ -1,14 +1,245 @@
-"""HTML pages (Jinja). Every page has a JSON twin built by the same function."""
+"""HTML pages (Jinja). Every page has a JSON twin built by the same function.
+
+- ``GET /``: the plan form, filled with the built-in example; JSON twin (``Accept:
+  application/json`` or ``/index.json``): that plan.
+- ``POST /assess``: the form -> the results page; JSON twin ``POST /assess.json`` (or
+  ``Accept: application/json``): exactly the answer of ``POST /api/v1/assess`` for the plan.
+- ``POST /assess/zones.geojson`` and ``/assess/zones.kml``: the zones of the plan the results
+  page shows (its plan travels in a hidden field), for GIS and Google Earth.
+- ``POST /assess/map``: the opt-in map view, the one page allowed to fetch map tiles.
+- ``POST /edit``: the form refilled from a plan (the results page's "Change this plan").
+"""
 
 from __future__ import annotations
 
-from fastapi import APIRouter, FastAPI
-from fastapi.responses import FileResponse
+import json
+import logging
+
+from fastapi import APIRouter, FastAPI, Request
+from fastapi.responses import FileResponse, HTMLResponse, JSONResponse, Response
 from fastapi.staticfiles import StaticFiles
+from pydantic import ValidationError
+from starlette.datastructures import FormData, UploadFile
 
+from app import __version__
+from app.errors import FieldError, PlanError
+from app.examples import example_plan
 from app.paths import plotly_js, static_dir
+from app.schemas.plan import Plan
+from app.web import forms
+from app.web.deps import RunnerDep, SettingsDep, check_sample_cap
+from app.web.errors import error_body, field_errors_from_pydantic
+from app.web.results import Results, build_results, zones_download
+from app.web.runner import Busy, TimedOut
+from app.web.templating import render
+from app.web.vendor import plotly_css
 
+log = logging.getLogger("rso_planner")
 router = APIRouter(tags=["pages"])
+
+# The map view draws OpenStreetMap tiles: only that page may reach that one host, and only
+# after the RSO asked for it (every other page keeps the app's 'self'-only policy).
+TILE_HOST = "https://tile.openstreetmap.org"
+MAP_PAGE_CSP = "; ".join(
+    [
+        "default-src 'self'",
+        "script-src 'self'",
+        "style-src 'self' 'unsafe-inline'",
+        f"img-src 'self' data: blob: {TILE_HOST}",
+        f"connect-src 'self' {TILE_HOST}",
+        "worker-src 'self' blob:",
+        "object-src 'none'",
+        "base-uri 'none'",
+        "form-action 'self'",
+        "frame-ancestors 'none'",
+    ]
+)
+
+
+def _wants_json(request: Request) -> bool:
+    accept = request.headers.get("accept", "")
+    return "application/json" in accept and "text/html" not in accept
+
+
+def _form_page(request: Request, state: forms.FormState, status_code: int = 200) -> HTMLResponse:
+    error_names = set(state.errors)
+    context = {
+        "active": "form",
+        "form": state,
+        "groups": {
+            "site": forms.SITE,
+            "rocket": forms.ROCKET,
+            "flight": forms.FLIGHT,
+            "wind": forms.WIND_CHOICES,
+            "atmosphere": forms.ATMOSPHERE,
+            "simulation": forms.SIMULATION,
+        },
+        "chute_ways": forms.CHUTE_WAYS,
+        "speed_label": forms.SPEED_LABELS.get(state.value("wind_speed_unit"), "kt"),
+        "label": forms.field_label,
+        "open_atmosphere": any(n.startswith("atm_") for n in error_names),
+        "open_simulation": any(n.startswith(("sim_", "zones_")) for n in error_names),
+    }
+    return render(request, "index.html", context, status_code)
+
+
+@router.get("/", response_class=HTMLResponse, include_in_schema=False)
+def form_page(request: Request) -> Response:
+    """The plan form, opened on the built-in example so one click gives a real answer."""
+    plan = example_plan()
+    if _wants_json(request):
+        return JSONResponse({"plan": plan})
+    return _form_page(request, forms.form_from_plan(plan))
+
+
+@router.get("/index.json", include_in_schema=False)
+def form_page_json() -> JSONResponse:
+    return JSONResponse({"plan": example_plan()})
+
+
+async def _read_form(form: FormData) -> tuple[dict[str, str], str | None, list[FieldError]]:
+    values = {k: v for k, v in form.multi_items() if isinstance(v, str)}
+    upload = form.get("features_file")
+    if not isinstance(upload, UploadFile) or not upload.filename:
+        return values, None, []
+    raw = await upload.read()
+    if not raw:
+        return values, None, []
+    try:
+        return values, raw.decode("utf-8-sig"), []
+    except UnicodeDecodeError:
+        return values, None, [FieldError("features", "the uploaded file is not UTF-8 text")]
+
+
+class _Invalid(Exception):
+    def __init__(self, state: forms.FormState, errors: list[FieldError]) -> None:
+        self.state = state
+        self.errors = errors
+
+
+async def _plan_from_request(request: Request) -> tuple[Plan, dict[str, str]]:
+    """The plan of a submitted form, or of a results page's hidden ``plan_json`` field."""
+    form = await request.form()
+    text = form.get("plan_json")
+    if isinstance(text, str):
+        plan = plan_from_json_text(text)
+        return plan, forms.form_from_plan(plan.model_dump(mode="json")).values
+    values, upload, upload_errors = await _read_form(form)
+    try:
+        plan, _state = forms.plan_from_form(values, upload)
+    except forms.FormInvalid as exc:
+        errors = exc.errors + upload_errors
+        state = forms.state_with_errors(values, exc.state.wind_rows, errors)
+        raise _Invalid(state, errors) from exc
+    if upload_errors:
+        rows = forms.wind_rows_in(values)
+        raise _Invalid(forms.state_with_errors(values, rows, upload_errors), upload_errors)
+    return plan, values
+
+
+def plan_from_json_text(text: str) -> Plan:
+    """A plan from JSON text (the results page carries its plan this way)."""
+    if not text.strip():
+        raise PlanError.single("plan_json", "missing: submit the plan from the results page")
+    try:
+        data = json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise PlanError.single("plan_json", f"not valid JSON: {exc.msg}") from exc
+    try:
+        return Plan.model_validate(data)
+    except ValidationError as exc:
+        raise PlanError(field_errors_from_pydantic(exc.errors())) from exc
+
+
+def _error_page(request: Request, status_code: int, title: str, message: str) -> HTMLResponse:
+    context = {"title": title, "message": message, "status_code": status_code}
+    return render(request, "error.html", context, status_code)
+
+
+async def _results(
+    request: Request, plan: Plan, settings: SettingsDep, runner: RunnerDep
+) -> Results:
+    check_sample_cap(plan, settings)
+    return await runner.run(build_results, plan)
+
+
+async def _assess(
+    request: Request, settings: SettingsDep, runner: RunnerDep, as_json: bool
+) -> Response:
+    try:
+        plan, values = await _plan_from_request(request)
+        results = await _results(request, plan, settings, runner)
+    except _Invalid as exc:
+        if as_json:
+            return JSONResponse(error_body(exc.errors), 422)
+        return _form_page(request, exc.state, 422)
+    except PlanError as exc:
+        if as_json:
+            return JSONResponse(error_body(exc.errors), 422)
+        state, _errors = forms.state_for_plan_error(values, exc)
+        return _form_page(request, state, 422)
+    except Busy:
+        if as_json:
+            raise
+        return _error_page(request, 503, "Busy", "The server is busy; try again in a moment.")
+    except TimedOut as exc:
+        if as_json:
+            raise
+        return _error_page(request, 504, "Too slow", f"{exc}. Try fewer samples.")
+    if as_json:
+        return JSONResponse(results.answer)
+    return render(request, "results.html", results.context(), 200)
+
+
+@router.post("/assess", response_class=HTMLResponse, include_in_schema=False)
+async def assess_page(request: Request, settings: SettingsDep, runner: RunnerDep) -> Response:
+    return await _assess(request, settings, runner, as_json=_wants_json(request))
+
+
+@router.post("/assess.json", include_in_schema=False)
+async def assess_page_json(request: Request, settings: SettingsDep, runner: RunnerDep) -> Response:
+    return await _assess(request, settings, runner, as_json=True)
+
+
+async def _plan_from_hidden_field(request: Request) -> Plan:
+    """The plan a results page carries in its hidden ``plan_json`` field."""
+    text = (await request.form()).get("plan_json")
+    return plan_from_json_text(text if isinstance(text, str) else "")
+
+
+@router.post("/edit", response_class=HTMLResponse, include_in_schema=False)
+async def edit_page(request: Request) -> Response:
+    """The form refilled from the plan of a results page."""
+    plan = await _plan_from_hidden_field(request)
+    return _form_page(request, forms.form_from_plan(plan.model_dump(mode="json")))
+
+
+@router.post("/assess/zones.{fmt}", include_in_schema=False)
+async def zones_file(
+    fmt: str, request: Request, settings: SettingsDep, runner: RunnerDep
+) -> Response:
+    if fmt not in ("geojson", "kml"):
+        raise PlanError.single("format", "geojson or kml")
+    plan = await _plan_from_hidden_field(request)
+    check_sample_cap(plan, settings)
+    body, media_type = await runner.run(zones_download, plan, fmt)
+    name = f"zones.{fmt}"
+    return Response(
+        body,
+        media_type=media_type,
+        headers={"Content-Disposition": f'attachment; filename="{name}"'},
+    )
+
+
+@router.post("/assess/map", response_class=HTMLResponse, include_in_schema=False)
+async def map_page(request: Request, settings: SettingsDep, runner: RunnerDep) -> Response:
+    plan = await _plan_from_hidden_field(request)
+    results = await _results(request, plan, settings, runner)
+    context = results.context()
+    context["map_mode"] = True
+    response = render(request, "map.html", context, 200)
+    response.headers["Content-Security-Policy"] = MAP_PAGE_CSP
+    return response
 
 
 @router.get("/static/vendor/plotly.min.js", include_in_schema=False)
@@ -21,6 +252,17 @@ def plotly_bundle() -> FileResponse:
     )
 
 
+@router.get("/static/vendor/plotly.css", include_in_schema=False)
+def plotly_stylesheet() -> Response:
+    """plotly.js's base styles as a stylesheet (its own <style> injection breaks the CSP)."""
+    return Response(
+        plotly_css(), media_type="text/css", headers={"Cache-Control": "public, max-age=86400"}
+    )
+
+
 def mount_static(app: FastAPI) -> None:
     """Serve static/ at /static (after the routers, so the plotly route above wins)."""
     app.mount("/static", StaticFiles(directory=str(static_dir())), name="static")
+
+
+__all__ = ["router", "mount_static", "__version__"]

@@ -1,0 +1,642 @@
+"""The plan form <-> the plan: the units people use on the field (ft, in, kt), SI behind it.
+
+The form is a flat set of text fields (``site_elevation_ft``, ``wind_speed_3``, ...). Every
+number field is a text input on purpose: a browser's number input silently sends an empty
+string for "12,5" or "abc", and the RSO's typing would be lost. Here the server reads what
+was typed, keeps it, and explains what is wrong with it.
+
+:data:`FIELDS` is the one table that ties a form field to its plan path and its unit
+factor; it drives both directions and the mapping of plan errors back to form fields.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import re
+from collections.abc import Iterable, Mapping
+from dataclasses import dataclass, field
+from datetime import UTC, datetime
+from typing import Any, Literal
+
+from pydantic import ValidationError
+
+from app.errors import FieldError, PlanError
+from app.schemas.plan import Plan
+from app.web.errors import field_errors_from_pydantic
+
+FT = 0.3048
+INCH = 0.0254
+LB = 0.45359237
+
+Kind = Literal["float", "int", "text", "select", "datetime"]
+
+
+@dataclass(frozen=True)
+class FormField:
+    """One input: its form name, the plan path it fills, and how to convert it."""
+
+    name: str
+    path: str
+    label: str
+    unit: str = ""
+    factor: float = 1.0  # plan value (SI) = form value * factor
+    kind: Kind = "float"
+    required: bool = False  # blank is an error (others: blank = plan default / none)
+    options: tuple[tuple[str, str], ...] = ()
+    hint: str = ""
+
+
+def _f(
+    name: str, path: str, label: str, unit: str = "", factor: float = 1.0, **kw: Any
+) -> FormField:
+    return FormField(name, path, label, unit, factor, **kw)
+
+
+SITE = (
+    _f("site_name", "site.name", "Site name", kind="text"),
+    _f("site_lat", "site.lat", "Latitude", "deg N", hint="optional; with longitude"),
+    _f("site_lon", "site.lon", "Longitude", "deg E", hint="optional; west is negative"),
+    _f("site_elevation_ft", "site.elevation_m", "Elevation", "ft AMSL", FT, required=True),
+    _f(
+        "site_dwelling_m",
+        "site.distance_to_nearest_dwelling_m",
+        "Nearest dwelling",
+        "m",
+        hint="optional; for the launch-angle limit",
+    ),
+    _f("site_min_dimension_m", "site.min_dimension_m", "Smallest site dimension", "m"),
+)
+ROCKET = (
+    _f("rocket_name", "rocket.name", "Rocket name", kind="text"),
+    _f("rocket_mass", "rocket.dry_mass_kg", "Mass without propellant", required=True),
+    _f(
+        "rocket_body_diameter_in",
+        "rocket.body_diameter_m",
+        "Body diameter",
+        "in",
+        INCH,
+        required=True,
+    ),
+    _f("rocket_body_length_in", "rocket.body_length_m", "Body length", "in", INCH, required=True),
+    _f("rocket_fin_area_sqin", "rocket.fin_area_m2", "Area of one fin", "sq in", INCH**2),
+    _f(
+        "rocket_drag_coefficient",
+        "rocket.drag_coefficient",
+        "Body Cd (ballistic)",
+        hint="default 0.5",
+    ),
+)
+FLIGHT = (
+    _f("flight_apogee_ft", "flight.apogee_m_agl", "Apogee", "ft AGL", FT, required=True),
+    _f("flight_main_deploy_ft", "flight.main_deploy_m_agl", "Main deployment", "ft AGL", FT),
+    _f("flight_launch_angle_deg", "flight.launch_angle_deg", "Launch angle", "deg from vertical"),
+    _f(
+        "flight_launch_azimuth_deg",
+        "flight.launch_azimuth_deg",
+        "Rail leans toward",
+        "deg true",
+    ),
+    _f(
+        "flight_burnout_velocity_fps",
+        "flight.burnout_velocity_ms",
+        "Burnout velocity V",
+        "ft/s",
+        FT,
+        hint="optional, from your own simulation",
+    ),
+    _f(
+        "flight_time_to_apogee_s",
+        "flight.time_to_apogee_s",
+        "Time to apogee t",
+        "s",
+        hint="optional, from your own simulation",
+    ),
+    _f("flight_rail_length_ft", "flight.rail_length_m", "Rail length", "ft", FT),
+    _f(
+        "flight_rail_exit_velocity_fps",
+        "flight.rail_exit_velocity_ms",
+        "Rail exit velocity",
+        "ft/s",
+        FT,
+        hint="optional, for the surface-wind limit",
+    ),
+    _f(
+        "flight_surface_wind_kt",
+        "flight.surface_wind_ms",
+        "Surface wind",
+        "kt",
+        1852 / 3600,
+        hint="optional",
+    ),
+    _f(
+        "flight_launch_time",
+        "flight.launch_time",
+        "Launch time",
+        "UTC",
+        kind="datetime",
+        hint="optional",
+    ),
+)
+ATMOSPHERE = (
+    _f("atm_rho0", "atmosphere.rho0_kgm3", "Sea-level density", "kg/m³", hint="default 1.225"),
+    _f("atm_t0_k", "atmosphere.t0_k", "Sea-level temperature", "K", hint="default 288.15"),
+    _f(
+        "atm_site_temperature_c",
+        "atmosphere.site_temperature_c",
+        "Site temperature",
+        "°C",
+        hint="optional; sets the sea-level temperature",
+    ),
+    _f(
+        "atm_lapse_k_per_km",
+        "atmosphere.lapse_k_per_m",
+        "Lapse rate",
+        "K/km",
+        0.001,
+        hint="default 8",
+    ),
+    _f("atm_r", "atmosphere.r_j_per_kgk", "Gas constant R", "J/(kg·K)", hint="default 287.05"),
+    _f("atm_g", "atmosphere.g_ms2", "Gravity g", "m/s²", hint="default 9.80665"),
+    _f(
+        "atm_tropopause_ft",
+        "atmosphere.tropopause_m",
+        "Tropopause",
+        "ft AMSL",
+        FT,
+        hint="default 36,089",
+    ),
+)
+SIMULATION = (
+    _f("sim_samples", "simulation.samples", "Monte Carlo samples", kind="int", hint="default 2000"),
+    _f("sim_seed", "simulation.seed", "Random seed", kind="int", hint="same seed, same answer"),
+    _f("sim_layer_ft", "simulation.layer_m", "Layer thickness", "ft", FT, hint="default 100"),
+    _f(
+        "sim_error_model",
+        "simulation.error_model",
+        "Wind error model",
+        kind="select",
+        options=(("correlated", "correlated with altitude"), ("layer", "independent layers")),
+    ),
+    _f(
+        "sim_correlation_length_m",
+        "simulation.correlation_length_m",
+        "Correlation length",
+        "m",
+        hint="default 1000",
+    ),
+    _f("sim_k_random", "simulation.k_random", "Random error factor", hint="default 1"),
+    _f("sim_k_variability", "simulation.k_variability", "VRB error factor", hint="default 1"),
+    _f(
+        "zones_green_probability",
+        "zones.green_probability",
+        "Green zone probability",
+        hint="default 0.997",
+    ),
+    _f("zones_green_margin_m", "zones.green_margin_m", "Green zone margin", "m", hint="default 0"),
+    _f(
+        "zones_feature_distance_m",
+        "zones.feature_distance_m",
+        "Near-feature distance",
+        "m",
+        hint="default 0",
+    ),
+)
+WIND_CHOICES = (
+    _f(
+        "wind_altitude_unit",
+        "wind.altitude_unit",
+        "Altitude unit",
+        kind="select",
+        options=(("ft", "ft AMSL"), ("m", "m AMSL")),
+    ),
+    _f(
+        "wind_speed_unit",
+        "wind.speed_unit",
+        "Speed unit",
+        kind="select",
+        options=(("kt", "kt"), ("mph", "mph"), ("ms", "m/s"), ("kmh", "km/h")),
+    ),
+    _f(
+        "wind_direction",
+        "wind.direction",
+        "Heading is the wind's",
+        kind="select",
+        options=(("from", "from (as F214)"), ("toward", "toward")),
+    ),
+    _f("wind_source", "wind.source", "Source", kind="text", hint="optional"),
+)
+FIELDS: tuple[FormField, ...] = SITE + ROCKET + FLIGHT + ATMOSPHERE + SIMULATION + WIND_CHOICES
+_BY_NAME = {f.name: f for f in FIELDS}
+
+MASS_UNITS = {"kg": 1.0, "lb": LB}
+CHUTES = ("drogue", "main")
+CHUTE_WAYS = (
+    ("size", "size and Cd"),
+    ("rate", "descent rate"),
+    ("sea_level_rate", "descent rate at sea level"),
+    ("cd_area", "drag area CdS"),
+    ("none", "none"),
+)
+# parachute form fields: suffix -> (plan key, label, unit, factor)
+CHUTE_FIELDS = {
+    "diameter_in": ("diameter_m", "Diameter", "in", INCH),
+    "cd": ("cd", "Cd", "", 1.0),
+    "rate_fps": ("descent_rate_ms", "Descent rate", "ft/s", FT),
+    "cd_area_sqft": ("cd_area_m2", "CdS", "sq ft", FT**2),
+}
+WIND_COLUMNS = ("altitude", "direction", "speed")  # plus the VRB tick "variable"
+_WIND_NAME = re.compile(r"^wind_(altitude|direction|speed|variable)_(\d{1,4})$")
+
+
+@dataclass
+class FormState:
+    """What the form shows: the typed values, the wind rows, and the errors per field."""
+
+    values: dict[str, str]
+    wind_rows: list[int]
+    errors: dict[str, list[str]] = field(default_factory=dict)
+    general_errors: list[str] = field(default_factory=list)
+
+    def value(self, name: str) -> str:
+        return self.values.get(name, "")
+
+    def error(self, name: str) -> str:
+        return "; ".join(self.errors.get(name, []))
+
+    def add_error(self, name: str, message: str) -> None:
+        self.errors.setdefault(name, []).append(message)
+
+    @property
+    def has_errors(self) -> bool:
+        return bool(self.errors or self.general_errors)
+
+
+# --- plan -> form ---------------------------------------------------------------------
+
+
+def fmt_number(value: float | int | None) -> str:
+    """A number as a person would type it: 750 not 750.0000000001, 0.0762 not 7.62e-02."""
+    if value is None:
+        return ""
+    if isinstance(value, bool):
+        return str(value).lower()
+    if isinstance(value, int):
+        return str(value)
+    if value == 0:
+        return "0"
+    text = f"{value:.6g}"
+    if "e" in text:
+        text = f"{value:.10f}".rstrip("0").rstrip(".")
+    return text
+
+
+def _get(data: Mapping[str, Any], path: str) -> Any:
+    node: Any = data
+    for part in path.split("."):
+        if not isinstance(node, Mapping) or part not in node:
+            return None
+        node = node[part]
+    return node
+
+
+def _display(spec: FormField, raw: Any) -> str:
+    if raw is None:
+        return ""
+    if spec.kind in ("text", "select"):
+        return str(raw)
+    if spec.kind == "datetime":
+        moment = raw if isinstance(raw, datetime) else _parse_iso(str(raw))
+        if moment is None:
+            return str(raw)
+        if moment.tzinfo is not None:
+            moment = moment.astimezone(UTC)
+        return moment.strftime("%Y-%m-%dT%H:%M")
+    if spec.kind == "int":
+        return str(raw)
+    return fmt_number(float(raw) / spec.factor)
+
+
+def _parse_iso(text: str) -> datetime | None:
+    try:
+        return datetime.fromisoformat(text.replace("Z", "+00:00"))
+    except ValueError:
+        return None
+
+
+def form_from_plan(plan: Mapping[str, Any]) -> FormState:
+    """The form filled from a plan (JSON data, SI): the example on a first visit."""
+    values: dict[str, str] = {}
+    for spec in FIELDS:
+        values[spec.name] = _display(spec, _get(plan, spec.path))
+    values["rocket_mass_unit"] = "kg"
+    defaults = {"wind_altitude_unit": "ft", "wind_speed_unit": "kt", "wind_direction": "from"}
+    defaults["sim_error_model"] = "correlated"
+    for name, default in defaults.items():
+        values[name] = values[name] or default
+    for chute in CHUTES:
+        values.update(_chute_values(chute, _get(plan, f"rocket.{chute}")))
+    features = plan.get("features")
+    values["features_geojson"] = json.dumps(features, indent=1) if features else ""
+    levels = _get(plan, "wind.levels") or []
+    for row, level in enumerate(levels):
+        for column in WIND_COLUMNS:
+            values[f"wind_{column}_{row}"] = fmt_number(level.get(_LEVEL_KEY[column]))
+        if level.get("variable"):
+            values[f"wind_variable_{row}"] = "on"
+    return FormState(values=values, wind_rows=list(range(len(levels))))
+
+
+_LEVEL_KEY = {"altitude": "altitude", "direction": "direction_deg", "speed": "speed"}
+
+
+def _chute_values(chute: str, data: Mapping[str, Any] | None) -> dict[str, str]:
+    values = {f"{chute}_{suffix}": "" for suffix in CHUTE_FIELDS}
+    if not data:
+        values[f"{chute}_way"] = "none"
+        return values
+    if data.get("cd_area_m2") is not None:
+        way = "cd_area"
+    elif data.get("descent_rate_ms") is not None:
+        way = "rate"
+    elif data.get("sea_level_descent_rate_ms") is not None:
+        way = "sea_level_rate"
+    else:
+        way = "size"
+    values[f"{chute}_way"] = way
+    for suffix, (key, _label, _unit, factor) in CHUTE_FIELDS.items():
+        raw = data.get(key)
+        if suffix == "rate_fps" and way == "sea_level_rate":
+            raw = data.get("sea_level_descent_rate_ms")
+        if raw is not None:
+            values[f"{chute}_{suffix}"] = fmt_number(float(raw) / factor)
+    return values
+
+
+# --- form -> plan ---------------------------------------------------------------------
+
+
+class FormInvalid(Exception):
+    """The form cannot become a valid plan; ``state`` carries the values and the errors."""
+
+    def __init__(self, state: FormState, errors: list[FieldError]) -> None:
+        self.state = state
+        self.errors = errors  # in plan paths (the API's vocabulary) where one is known
+        super().__init__("; ".join(f"{e.field}: {e.message}" for e in errors))
+
+
+_NUMBER = re.compile(r"^[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?$")
+
+
+def parse_number(text: str) -> float:
+    """A typed number; spaces are allowed as thousands separators, commas are not."""
+    cleaned = text.strip().replace(" ", "").replace("\u202f", "").replace("_", "")
+    if "," in cleaned:
+        raise ValueError("write the number without commas (24000, 4.5)")
+    if not _NUMBER.match(cleaned):
+        raise ValueError(f"{text.strip()!r} is not a number")
+    value = float(cleaned)
+    if not math.isfinite(value):
+        raise ValueError("must be a finite number")
+    return value
+
+
+def _set(data: dict[str, Any], path: str, value: Any) -> None:
+    parts = path.split(".")
+    node = data
+    for part in parts[:-1]:
+        node = node.setdefault(part, {})
+    node[parts[-1]] = value
+
+
+class _Collector:
+    """Converts typed strings, remembering each error against its form field."""
+
+    def __init__(self, values: Mapping[str, str]) -> None:
+        self.values = values
+        self.errors: list[tuple[str, str, str]] = []  # (form name, plan path, message)
+
+    def text(self, name: str) -> str:
+        return self.values.get(name, "").strip()
+
+    def number(self, name: str, path: str, factor: float = 1.0, *, integer: bool = False) -> Any:
+        text = self.text(name)
+        if not text:
+            return None
+        try:
+            value = parse_number(text)
+        except ValueError as exc:
+            self.errors.append((name, path, str(exc)))
+            return None
+        if integer:
+            if value != int(value):
+                self.errors.append((name, path, "must be a whole number"))
+                return None
+            return int(value)
+        return value * factor
+
+
+def _convert(spec: FormField, got: _Collector, mass_factor: float) -> Any:
+    if spec.kind in ("text", "select"):
+        return got.text(spec.name) or None
+    if spec.kind == "datetime":
+        text = got.text(spec.name)
+        if not text:
+            return None
+        moment = _parse_iso(text)
+        if moment is None:
+            got.errors.append((spec.name, spec.path, "give the time as YYYY-MM-DD HH:MM (UTC)"))
+            return None
+        moment = moment.replace(tzinfo=UTC) if moment.tzinfo is None else moment
+        return moment.astimezone(UTC).isoformat().replace("+00:00", "Z")
+    factor = mass_factor if spec.name == "rocket_mass" else spec.factor
+    return got.number(spec.name, spec.path, factor, integer=spec.kind == "int")
+
+
+def _chute(chute: str, got: _Collector) -> dict[str, Any] | None:
+    way = got.text(f"{chute}_way") or "size"
+    if way == "none":
+        return None
+    path = f"rocket.{chute}"
+    if way == "size":
+        return {
+            "diameter_m": got.number(f"{chute}_diameter_in", f"{path}.diameter_m", INCH),
+            "cd": got.number(f"{chute}_cd", f"{path}.cd"),
+        }
+    if way in ("rate", "sea_level_rate"):
+        key = "descent_rate_ms" if way == "rate" else "sea_level_descent_rate_ms"
+        return {key: got.number(f"{chute}_rate_fps", f"{path}.{key}", FT)}
+    if way == "cd_area":
+        return {"cd_area_m2": got.number(f"{chute}_cd_area_sqft", f"{path}.cd_area_m2", FT**2)}
+    got.errors.append((f"{chute}_way", path, f"unknown way {way!r}"))
+    return None
+
+
+def wind_rows_in(values: Iterable[str]) -> list[int]:
+    """The wind table's row numbers present in the submitted form, in order."""
+    rows = {int(m.group(2)) for name in values if (m := _WIND_NAME.match(name))}
+    return sorted(rows)
+
+
+def _wind_levels(rows: list[int], got: _Collector) -> list[dict[str, Any]]:
+    levels = []
+    for index, row in enumerate(rows):
+        typed = [got.text(f"wind_{column}_{row}") for column in WIND_COLUMNS]
+        if not any(typed):
+            continue  # an empty row is ignored, as on the paper form
+        level: dict[str, Any] = {}
+        for column in WIND_COLUMNS:
+            name = f"wind_{column}_{row}"
+            path = f"wind.levels.{index}.{_LEVEL_KEY[column]}"
+            if not got.text(name):
+                got.errors.append((name, path, "required in a filled row"))
+            level[_LEVEL_KEY[column]] = got.number(name, path)
+        level["variable"] = bool(got.text(f"wind_variable_{row}"))
+        levels.append(level)
+    return levels
+
+
+def _drop_none(data: Any) -> Any:
+    if isinstance(data, dict):
+        return {k: _drop_none(v) for k, v in data.items() if v is not None}
+    if isinstance(data, list):
+        return [_drop_none(v) for v in data]
+    return data
+
+
+def plan_data_from_form(
+    values: Mapping[str, str], features_upload: str | None = None
+) -> tuple[dict[str, Any], list[int], list[tuple[str, str, str]]]:
+    """The plan as JSON data (SI) from the typed values, the wind rows, and the parse errors.
+
+    Blank optional fields are left out, so the plan's defaults (MODEL.md, the spreadsheet's
+    atmosphere) apply; blank required ones become the plan's own "required" error.
+    """
+    got = _Collector(values)
+    mass_unit = got.text("rocket_mass_unit") or "kg"
+    mass_factor = MASS_UNITS.get(mass_unit, 1.0)
+    data: dict[str, Any] = {}
+    for spec in FIELDS:
+        if spec.path.startswith("wind."):
+            continue
+        _set(data, spec.path, _convert(spec, got, mass_factor))
+    rocket = data.setdefault("rocket", {})
+    for chute in CHUTES:
+        rocket[chute] = _chute(chute, got)
+    rows = wind_rows_in(values)
+    levels = _wind_levels(rows, got)
+    if levels:
+        wind: dict[str, Any] = {
+            spec.path.split(".")[1]: got.text(spec.name) or None for spec in WIND_CHOICES
+        }
+        wind["levels"] = levels
+        data["wind"] = wind
+    features_text = (features_upload or "").strip() or got.text("features_geojson")
+    if features_text:
+        try:
+            data["features"] = json.loads(features_text)
+        except json.JSONDecodeError as exc:
+            got.errors.append(
+                ("features_geojson", "features", f"not valid JSON (line {exc.lineno}): {exc.msg}")
+            )
+    return _drop_none(data), rows, got.errors
+
+
+# --- plan errors -> form fields ---------------------------------------------------------
+
+_PATH_TO_NAME = {spec.path: spec.name for spec in FIELDS}
+for _chute_name in CHUTES:
+    for _suffix, (_key, *_rest) in CHUTE_FIELDS.items():
+        _PATH_TO_NAME[f"rocket.{_chute_name}.{_key}"] = f"{_chute_name}_{_suffix}"
+    _PATH_TO_NAME[f"rocket.{_chute_name}.sea_level_descent_rate_ms"] = f"{_chute_name}_rate_fps"
+    _PATH_TO_NAME[f"rocket.{_chute_name}"] = f"{_chute_name}_way"
+_PATH_TO_NAME["features"] = "features_geojson"
+_LEVEL_PATH = re.compile(r"^wind\.levels\.(\d+)\.(\w+)")
+
+
+def form_name_for(path: str, level_rows: list[int]) -> str | None:
+    """The form field a plan path belongs to (``wind.levels.2.speed`` -> ``wind_speed_5``)."""
+    match = _LEVEL_PATH.match(path)
+    if match:
+        index, key = int(match.group(1)), match.group(2)
+        column = {v: k for k, v in _LEVEL_KEY.items()}.get(key, "variable")
+        if index < len(level_rows):
+            return f"wind_{column}_{level_rows[index]}"
+        return "wind_table"
+    if path.startswith("features"):
+        return "features_geojson"
+    if path in ("wind", "wind.levels") or path.startswith("wind.levels"):
+        return "wind_table"
+    candidate = path
+    while candidate:
+        if candidate in _PATH_TO_NAME:
+            return _PATH_TO_NAME[candidate]
+        candidate = candidate.rpartition(".")[0]
+    return None
+
+
+def _label_for(name: str) -> str:
+    spec = _BY_NAME.get(name)
+    if spec is not None:
+        return spec.label
+    return name.replace("_", " ")
+
+
+def _filled_level_rows(values: Mapping[str, str], rows: list[int]) -> list[int]:
+    """Rows that became plan levels (empty rows are skipped), so indexes map back."""
+    filled = []
+    for row in rows:
+        if any(values.get(f"wind_{c}_{row}", "").strip() for c in WIND_COLUMNS):
+            filled.append(row)
+    return filled
+
+
+def state_with_errors(
+    values: Mapping[str, str], rows: list[int], errors: Iterable[FieldError]
+) -> FormState:
+    """The form as typed, with each error attached to its field (or listed on top)."""
+    state = FormState(values=dict(values), wind_rows=rows or [0])
+    level_rows = _filled_level_rows(values, rows)
+    for err in errors:
+        name = form_name_for(err.field, level_rows)
+        if name is None:
+            state.general_errors.append(f"{err.field}: {err.message}")
+        else:
+            state.add_error(name, err.message)
+    return state
+
+
+def plan_from_form(
+    values: Mapping[str, str], features_upload: str | None = None
+) -> tuple[Plan, FormState]:
+    """Validate the typed form as a :class:`Plan`, or raise :class:`FormInvalid`."""
+    data, rows, parse_errors = plan_data_from_form(values, features_upload)
+    errors = [FieldError(path, message) for _name, path, message in parse_errors]
+    plan: Plan | None = None
+    try:
+        plan = Plan.model_validate(data)
+    except ValidationError as exc:
+        parsed_paths = {path for _n, path, _m in parse_errors}
+        # A field that could not be read is left out of the data; pydantic would then call
+        # it "required", which is not the user's problem: keep our own message.
+        errors += [
+            e for e in field_errors_from_pydantic(exc.errors()) if e.field not in parsed_paths
+        ]
+    if errors or plan is None:
+        raise FormInvalid(state_with_errors(values, rows, errors), errors)
+    return plan, FormState(values=dict(values), wind_rows=rows)
+
+
+def state_for_plan_error(
+    values: Mapping[str, str], exc: PlanError
+) -> tuple[FormState, list[FieldError]]:
+    """A service's :class:`PlanError` (after validation) marked on the form."""
+    rows = wind_rows_in(values)
+    return state_with_errors(values, rows, exc.errors), exc.errors
+
+
+def field_label(name: str) -> str:
+    return _label_for(name)
+
+
+SPEED_LABELS = {"kt": "kt", "mph": "mph", "ms": "m/s", "kmh": "km/h"}

@@ -1,0 +1,328 @@
+"""The results page's data: one plan -> the API's answer, its figures and its tables.
+
+:func:`build_results` runs in the simulation runner (CPU work). The page and its JSON twin
+both come from the same :class:`Results`: ``answer`` is exactly what the API answers for the
+plan (``POST /api/v1/assess``, or ``/api/v1/drift`` while the assess service is missing from
+a build), and the page only formats it.
+"""
+
+from __future__ import annotations
+
+import importlib
+import json
+from dataclasses import dataclass, field
+from types import ModuleType
+from typing import Any, Literal
+
+import numpy as np
+import shapely
+from numpy.typing import NDArray
+from pydantic import BaseModel
+
+from app import __version__, plots
+from app.errors import PlanError
+from app.schemas.plan import Plan
+
+FT = 0.3048
+KT = 1852.0 / 3600.0
+Kind = Literal["assess", "drift"]
+
+STATUS_WORDS = {
+    "go": ("GO", "The rules allow this flight."),
+    "no_go": ("NO GO", "Do not launch: a rule forbids this flight."),
+    "judgement": ("RSO JUDGEMENT", "The rules leave this flight to the RSO's judgement."),
+}
+
+
+def _service() -> tuple[ModuleType, Kind]:
+    """The assess service when this build has it, else the drift service alone."""
+    try:
+        return importlib.import_module("app.services.assess"), "assess"
+    except ModuleNotFoundError as exc:
+        if exc.name != "app.services.assess":
+            raise
+    return importlib.import_module("app.services.drift"), "drift"
+
+
+def _as_json(answer: Any) -> dict[str, Any]:
+    if isinstance(answer, BaseModel):
+        data: dict[str, Any] = answer.model_dump(mode="json")
+        return data
+    return json.loads(json.dumps(answer))
+
+
+@dataclass
+class Results:
+    plan: Plan
+    kind: Kind
+    answer: dict[str, Any]
+    figures: dict[str, plots.Figure] = field(default_factory=dict)
+    map_figure: plots.Figure | None = None
+
+    @property
+    def drift(self) -> dict[str, Any]:
+        drift: dict[str, Any] = self.answer.get("drift") or self.answer
+        return drift
+
+    @property
+    def ballistic(self) -> dict[str, Any] | None:
+        return self.answer.get("ballistic")
+
+    def context(self) -> dict[str, Any]:
+        decision = self.answer.get("decision")
+        status = (decision or {}).get("status")
+        words, meaning = STATUS_WORDS.get(status or "", ("NO DECISION", ""))
+        return {
+            "active": "form",
+            "plan": self.plan,
+            "plan_json": self.plan.model_dump_json(exclude_none=True),
+            "kind": self.kind,
+            "answer": self.answer,
+            "drift": self.drift,
+            "ballistic": self.ballistic,
+            "zones": self.answer.get("zones"),
+            "decision": decision,
+            "status": status or "none",
+            "status_words": words,
+            "status_meaning": meaning,
+            "figures": self.figures,
+            "figure_names": list(self.figures),
+            "map_figure": self.map_figure,
+            "has_map": self.plan.site.has_coordinates,
+            "inputs": input_rows(self.plan),
+            "wind_rows": wind_rows(self.plan),
+            "model_version": self.drift.get("model_version") or __version__,
+            "app_version": __version__,
+            "seed": self.drift.get("seed", self.plan.simulation.seed),
+            "samples": self.drift.get("samples", self.plan.simulation.samples),
+            "fmt": fmt,
+            "zone_size": zone_size,
+        }
+
+
+def fmt(value: Any, digits: int = 0, unit: str = "") -> str:
+    """A number for a table: thousands separated, fixed decimals, unit after a space."""
+    if value is None:
+        return "–"
+    if isinstance(value, bool):
+        return "yes" if value else "no"
+    if not isinstance(value, int | float):
+        return str(value)
+    text = f"{value:,.{digits}f}"
+    return f"{text} {unit}".strip()
+
+
+def zone_size(zone: dict[str, Any] | None) -> str:
+    """A zone's size in words: "r 4.21 km" for a circle, the axes for the green ellipse."""
+    if not zone:
+        return "–"
+    if zone.get("radius_m") is not None:
+        return f"r {float(zone['radius_m']) / 1000:.2f} km"
+    ellipse = zone.get("ellipse") or {}
+    if "semi_major_m" in ellipse:
+        major_km = float(ellipse["semi_major_m"]) / 1000
+        minor_km = float(ellipse["semi_minor_m"]) / 1000
+        axis = float(ellipse["major_axis_bearing_deg"])
+        return f"{major_km:.2f} x {minor_km:.2f} km semi-axes, axis {axis:03.0f} deg"
+    return "–"
+
+
+# --- building -------------------------------------------------------------------------
+
+
+def build_results(plan: Plan) -> Results:
+    """Run the plan through the service and build everything the page draws."""
+    service, kind = _service()
+    answer = _as_json(service.run(plan))
+    results = Results(plan=plan, kind=kind, answer=answer)
+    results.figures = figures_for(plan, answer)
+    if plan.site.has_coordinates:
+        results.map_figure = map_for(plan, answer)
+    return results
+
+
+def _offset(plan: Plan) -> tuple[float, float]:
+    return plan.flight.apogee_offset_east_m, plan.flight.apogee_offset_north_m
+
+
+def figures_for(plan: Plan, answer: dict[str, Any]) -> dict[str, plots.Figure]:
+    drift: dict[str, Any] = answer.get("drift") or answer
+    figures: dict[str, plots.Figure] = {
+        "zones": plots.zones_figure(
+            answer, apogee_offset_m=_offset(plan), features_local=features_local(plan)
+        )
+    }
+    wind = wind_figures(plan, drift)
+    if wind is not None:
+        figures["wind_speed"], figures["wind_heading"] = wind
+    descent = plots.descent_figures(drift)
+    if descent is not None:
+        figures["descent_time"], figures["descent_speed"] = descent
+    ballistic = answer.get("ballistic")
+    if ballistic:
+        dwelling = plan.site.distance_to_nearest_dwelling_m or ballistic.get(
+            "distance_to_nearest_dwelling_m"
+        )
+        curve = plots.range_figure(
+            ballistic, launch_angle_deg=plan.flight.launch_angle_deg, dwelling_m=dwelling
+        )
+        if curve is not None:
+            figures["range"] = curve
+    return figures
+
+
+def wind_figures(plan: Plan, drift: dict[str, Any]) -> tuple[plots.Figure, plots.Figure] | None:
+    used = drift.get("wind_profile") or []
+    levels = (drift.get("inputs") or {}).get("wind_levels") or []
+    if not used:
+        return None
+
+    def column(rows: list[dict[str, Any]], key: str) -> NDArray[np.float64]:
+        return np.array([row[key] for row in rows], dtype=np.float64)
+
+    inputs = drift.get("inputs") or {}
+    return plots.wind_figures(
+        column(used, "altitude_m_amsl"),
+        column(used, "speed_ms"),
+        column(used, "direction_deg"),
+        column(levels, "altitude_m_amsl") if levels else np.empty(0),
+        column(levels, "speed_ms") if levels else np.empty(0),
+        column(levels, "direction_deg") if levels else np.empty(0),
+        site_elevation_m=float(inputs.get("site_elevation_m", plan.site.elevation_m)),
+        apogee_m_amsl=float(
+            inputs.get("apogee_m_amsl", plan.site.elevation_m + plan.flight.apogee_m_agl)
+        ),
+    )
+
+
+def _projection(plan: Plan) -> Any:
+    from app.physics.projection import SiteProjection
+
+    assert plan.site.lat is not None and plan.site.lon is not None
+    return SiteProjection(plan.site.lat, plan.site.lon)
+
+
+def _geometry_xy(geometry: Any) -> NDArray[np.float64]:
+    """East/north rows of a shapely geometry, NaN rows between its parts (outer rings)."""
+    blocks: list[NDArray[np.float64]] = []
+    gap = np.full((1, 2), np.nan)
+    for part in shapely.get_parts(geometry):
+        ring = part.exterior if part.geom_type == "Polygon" else part
+        blocks += [shapely.get_coordinates(ring), gap]
+    return np.concatenate(blocks[:-1]) if blocks else np.empty((0, 2))
+
+
+def features_local(plan: Plan) -> list[dict[str, Any]]:
+    """The plan's site features in local metres (lon/lat through the site's projection)."""
+    if not plan.features or not plan.features.get("features"):
+        return []
+    from app.formats.geojson import parse_features
+
+    projection = _projection(plan) if plan.site.has_coordinates else None
+    parsed = parse_features(plan.features, projection)
+    return [{"kind": f.kind, "name": f.name, "xy": _geometry_xy(f.geometry)} for f in parsed]
+
+
+def map_for(plan: Plan, answer: dict[str, Any]) -> plots.Figure:
+    projection = _projection(plan)
+    assert plan.site.lat is not None and plan.site.lon is not None
+    return plots.map_figure(
+        answer, plan.site.lat, plan.site.lon, projection.to_lonlat, apogee_offset_m=_offset(plan)
+    )
+
+
+def zones_download(plan: Plan, fmt_name: str) -> tuple[str, str]:
+    """The zones file of the plan: (text, media type)."""
+    service, kind = _service()
+    if kind != "assess":
+        raise PlanError.single("zones", "this build has no zones service (app.services.assess)")
+    answer = service.run(plan)
+    if fmt_name == "kml":
+        return str(service.zones_kml(answer)), "application/vnd.google-earth.kml+xml"
+    geojson = service.zones_geojson(answer)
+    text = geojson if isinstance(geojson, str) else json.dumps(geojson)
+    return text, "application/geo+json"
+
+
+# --- the tables of inputs (the data pack) -----------------------------------------------
+
+
+def _chute_words(plan: Plan, which: str) -> str:
+    chute = getattr(plan.rocket, which)
+    if chute is None:
+        return "none"
+    if chute.way == "size":
+        assert chute.diameter_m is not None
+        return f"{chute.diameter_m / 0.0254:g} in, Cd {chute.cd:g}"
+    if chute.way == "cd_area":
+        return f"CdS {chute.cd_area_m2:g} m²"
+    if chute.way == "rate":
+        assert chute.descent_rate_ms is not None
+        return f"{chute.descent_rate_ms / FT:.1f} ft/s ({chute.descent_rate_ms:.2f} m/s)"
+    assert chute.sea_level_descent_rate_ms is not None
+    return f"{chute.sea_level_descent_rate_ms / FT:.1f} ft/s at sea level"
+
+
+def input_rows(plan: Plan) -> list[tuple[str, str]]:
+    """The plan's inputs as the form shows them (for the printed data pack)."""
+    s, r, f, a, sim = plan.site, plan.rocket, plan.flight, plan.atmosphere, plan.simulation
+    where = f"{s.lat:.5f} N, {s.lon:.5f} E" if s.has_coordinates else "no coordinates"
+    rows = [
+        ("Site", f"{s.name} ({where}), elevation {s.elevation_m / FT:,.0f} ft AMSL"),
+        ("Nearest dwelling", fmt(s.distance_to_nearest_dwelling_m, 0, "m")),
+        ("Rocket", f"{r.name or 'unnamed'}: {r.dry_mass_kg:g} kg without propellant"),
+        (
+            "Body",
+            f"{r.body_diameter_m / 0.0254:g} in x {r.body_length_m / 0.0254:g} in, "
+            f"one fin {r.fin_area_m2 / 0.0254**2:g} sq in",
+        ),
+        ("Drogue", _chute_words(plan, "drogue")),
+        ("Main", _chute_words(plan, "main")),
+        ("Apogee", f"{f.apogee_m_agl / FT:,.0f} ft AGL"),
+        (
+            "Main deployment",
+            "at apogee"
+            if f.main_deploy_m_agl is None
+            else f"{f.main_deploy_m_agl / FT:,.0f} ft AGL",
+        ),
+        (
+            "Launch angle",
+            f"{f.launch_angle_deg:g} deg from vertical, toward {f.launch_azimuth_deg:g} deg",
+        ),
+        ("Launch time", f.launch_time.isoformat() if f.launch_time else "not given"),
+        (
+            "Atmosphere",
+            f"rho0 {a.rho0_kgm3:g} kg/m³, T0 {a.t0_k:g} K, lapse {a.lapse_k_per_m * 1000:g} K/km, "
+            f"R {a.r_j_per_kgk:g}, g {a.g_ms2:g}",
+        ),
+        (
+            "Simulation",
+            f"{sim.samples:,} samples, seed {sim.seed}, layers {sim.layer_m / FT:g} ft, "
+            f"{sim.error_model} errors",
+        ),
+    ]
+    return rows
+
+
+SPEED_UNIT_WORDS = {"kt": "kt", "mph": "mph", "ms": "m/s", "kmh": "km/h"}
+
+
+def wind_rows(plan: Plan) -> dict[str, Any] | None:
+    wind = plan.wind
+    if wind is None:
+        return None
+    return {
+        "altitude_unit": wind.altitude_unit,
+        "speed_unit": SPEED_UNIT_WORDS[wind.speed_unit],
+        "direction": wind.direction,
+        "source": wind.source,
+        "levels": [
+            (
+                fmt(lv.altitude),
+                f"{lv.direction_deg:03.0f}",
+                "VRB" if lv.variable else "",
+                f"{lv.speed:g}",
+            )
+            for lv in wind.levels
+        ],
+    }
