@@ -1,0 +1,104 @@
+"""The assess answer (API.md "assess" keys; MODEL.md sections 9-10). Names are a contract.
+
+``zones`` holds each zone's shape (circle radius or ellipse) and its polygon twice: in
+local east/north metres from the launch site (``geometry_local``) and in lon/lat
+(``geometry``, None when the site has no coordinates), both as GeoJSON geometry objects
+(exterior rings counter-clockwise, closed). The answer carries everything the exports
+need (site, zones, landing points), so a stored answer re-validated from its JSON gives
+the same GeoJSON and KML without running the models again.
+"""
+
+from __future__ import annotations
+
+from typing import Any, Literal
+
+from pydantic import BaseModel, ConfigDict, Field
+
+from app.schemas.drift import DriftAnswer
+
+ZoneName = Literal["green", "blue", "amber", "red"]
+Severity = Literal["no_go", "judgement", "warning", "info"]
+
+
+class AnswerModel(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+
+class SiteOut(AnswerModel):
+    name: str
+    lat: float | None
+    lon: float | None
+    elevation_m: float
+
+
+class GreenEllipse(AnswerModel):
+    """The drift's probability ellipse as drawn (after ``margin_percent``), before the
+    ``margin_m`` buffer."""
+
+    probability: float
+    fraction_inside: float = Field(description="share of the samples inside the plain ellipse")
+    center_east_m: float
+    center_north_m: float
+    semi_major_m: float
+    semi_minor_m: float
+    major_axis_bearing_deg: float
+    margin_m: float
+    margin_percent: float
+
+
+class ZoneOut(AnswerModel):
+    name: ZoneName
+    shape: Literal["ellipse", "circle"]
+    meaning: str = Field(description="what the zone stands for, in plain words")
+    center_east_m: float
+    center_north_m: float
+    radius_m: float | None = Field(description="circles: the ballistic range")
+    ellipse: GreenEllipse | None = Field(description="green: the drift ellipse")
+    area_m2: float
+    fraction_of_landings_inside: float | None = Field(
+        description="share of the drift samples inside the drawn zone"
+    )
+    geometry_local: dict[str, Any] = Field(description="GeoJSON geometry, metres east/north")
+    geometry: dict[str, Any] | None = Field(description="GeoJSON geometry, lon/lat")
+
+
+class ZonesOut(AnswerModel):
+    green: ZoneOut | None = Field(description="None when no drift could be run (no wind)")
+    blue: ZoneOut
+    amber: ZoneOut
+    red: ZoneOut
+
+
+class FindingOut(AnswerModel):
+    rule: str = Field(description="habitation, roads, landowners, inaccessible, information...")
+    zone: ZoneName | None
+    feature: str | None = Field(description="the feature's name or id")
+    severity: Severity
+    probability: float | None = Field(
+        description="share of drift samples landing on the feature (or within "
+        "zones.feature_distance_m of it)"
+    )
+    message: str
+
+
+class DecisionOut(AnswerModel):
+    status: Literal["go", "no_go", "judgement"]
+    findings: list[FindingOut]
+    features_checked: int
+    site_features_checked: bool = Field(description="false: no site features were given")
+
+
+class AssessAnswer(AnswerModel):
+    site: SiteOut
+    frame: Literal["lonlat", "local_m"] = Field(
+        description="lonlat when the site has coordinates, else only local metres"
+    )
+    drift: DriftAnswer | None = Field(description="None when the plan has no wind profile")
+    ballistic: dict[str, Any]
+    zones: ZonesOut
+    decision: DecisionOut
+    nearest_dwelling_m: float | None = Field(
+        description="from the launch site: the nearer of site.distance_to_nearest_dwelling_m "
+        "and the site features' dwellings and populated areas"
+    )
+    warnings: list[str]
