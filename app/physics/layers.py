@@ -91,7 +91,9 @@ def make_layers(
     if main_deploy_m_agl is not None:
         near = np.abs(heights - main_deploy_m_agl) < _SNAP_M
         if np.any(near):
-            heights[np.argmax(near)] = main_deploy_m_agl
+            index = int(np.argmax(near))
+            if 0 < index < heights.size - 1:  # never move the apogee or the ground
+                heights[index] = main_deploy_m_agl
         else:
             heights = np.sort(np.append(heights, main_deploy_m_agl))[::-1]
     top, bottom = heights[:-1], heights[1:]
@@ -100,7 +102,7 @@ def make_layers(
     if main_deploy_m_agl is None:
         under = np.zeros(top.shape, dtype=bool)
     else:
-        under = top <= main_deploy_m_agl
+        under = top <= main_deploy_m_agl + _SNAP_M
     return Layers(
         top_m_amsl=top + site_elevation_m,
         bottom_m_amsl=bottom + site_elevation_m,
