@@ -137,7 +137,12 @@ class _Rules:
                 feature.geometry, self.east_m, self.north_m, self.feature_distance_m
             )
         name = feature.name if feature is not None else None
-        self.findings.append(Finding(rule, zone, name, severity, share, text + _pct(share)))
+        # A point or a line with no distance around it can hold no landing: its share, 0,
+        # is kept in the finding but not worth a sentence in the data pack.
+        told = feature is not None and (feature.geometry.area > 0 or self.feature_distance_m > 0)
+        self.findings.append(
+            Finding(rule, zone, name, severity, share, text + (_pct(share) if told else ""))
+        )
 
     def _where(self, feature: SiteFeature, zone: Zone) -> str:
         distance = self.zones.blue.distance_from_center_m(feature.geometry)
