@@ -81,15 +81,22 @@ def landing_share(
     distance_m: float = 0.0,
 ) -> float | None:
     """Share of landing points in ``geometry`` or within ``distance_m`` of it (None: no drift)."""
-    if east_m is None or north_m is None or len(east_m) == 0:
+    if east_m is None or north_m is None:
         return None
-    points = shapely.points(east_m, north_m)
+    return _share(geometry, shapely.points(east_m, north_m), distance_m)
+
+
+def _share(
+    geometry: BaseGeometry, points: NDArray[np.object_] | None, distance_m: float
+) -> float | None:
+    if points is None or len(points) == 0:
+        return None
     shapely.prepare(geometry)
     if distance_m > 0:
         hits = shapely.dwithin(geometry, points, distance_m)
     else:
         hits = shapely.intersects(geometry, points)
-    return float(np.count_nonzero(hits)) / len(east_m)
+    return float(np.count_nonzero(hits)) / len(points)
 
 
 def _m(value: float) -> str:
@@ -127,15 +134,15 @@ class _Rules:
         self.amber_edge_m = amber_edge_m
         self.amber_edge_max_dwellings = amber_edge_max_dwellings
         self.findings: list[Finding] = []
+        # One array of shapely points for all the findings' shares.
+        self.points = None if east_m is None or north_m is None else shapely.points(east_m, north_m)
 
     def add(
         self, rule: str, zone: str | None, feature: SiteFeature | None, severity: str, text: str
     ) -> None:
         share = None
         if feature is not None:
-            share = landing_share(
-                feature.geometry, self.east_m, self.north_m, self.feature_distance_m
-            )
+            share = _share(feature.geometry, self.points, self.feature_distance_m)
         name = feature.name if feature is not None else None
         # A point or a line with no distance around it can hold no landing: its share, 0,
         # is kept in the finding but not worth a sentence in the data pack.
@@ -293,7 +300,7 @@ class _Rules:
         outside = green.polygon if covered is None else green.polygon.difference(covered)
         # A sliver of a square metre is a drawing error of the map, not land.
         if outside.area > max(1.0, 1e-6 * green.polygon.area):
-            share = landing_share(outside, self.east_m, self.north_m, 0.0)
+            share = _share(outside, self.points, 0.0)
             fraction = outside.area / green.polygon.area
             self.findings.append(
                 Finding(

@@ -14,6 +14,7 @@ from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field
 
+from app.schemas.ballistic import BallisticAnswer
 from app.schemas.drift import DriftAnswer
 
 ZoneName = Literal["green", "blue", "amber", "red"]
@@ -94,7 +95,7 @@ class AssessAnswer(AnswerModel):
         description="lonlat when the site has coordinates, else only local metres"
     )
     drift: DriftAnswer | None = Field(description="None when the plan has no wind profile")
-    ballistic: dict[str, Any]
+    ballistic: BallisticAnswer
     zones: ZonesOut
     decision: DecisionOut
     nearest_dwelling_m: float | None = Field(

@@ -1,0 +1,425 @@
+"""Plan -> drift + ballistic + zones + decision (MODEL.md sections 9-10, API.md "assess").
+
+Entry points (the web and the CLI call these):
+
+- ``run(plan) -> AssessAnswer``: POST /api/v1/assess and ``rsoplan assess``;
+- ``summary(answer) -> str``: ``rsoplan assess --summary``;
+- ``zones_geojson(answer) -> dict`` and ``zones_kml(answer) -> str``: the exports. They use
+  only the answer, so they work on a stored answer re-read from its JSON.
+
+The site's features are read first (a bad feature is a 422 before any simulation runs).
+Without a wind profile the drift cannot run: the answer still has the ballistic zones,
+and the decision is ``no_go`` for lack of information.
+"""
+
+from __future__ import annotations
+
+from datetime import UTC, datetime
+from typing import Any
+
+import numpy as np
+import shapely
+from numpy.typing import NDArray
+from shapely.geometry import Point, shape
+from shapely.geometry.base import BaseGeometry
+
+from app.errors import PlanError
+from app.formats.geojson import MapShape, geometry_json, parse_features, zones_feature_collection
+from app.formats.kml import zones_kml as kml_document
+from app.physics.decision import HABITATION, Decision, SiteFeature, decide, information_findings
+from app.physics.projection import SiteProjection
+from app.physics.zones import Zone, ZoneSet, build_zones
+from app.schemas.assess import (
+    AssessAnswer,
+    DecisionOut,
+    FindingOut,
+    GreenEllipse,
+    SiteOut,
+    ZoneOut,
+    ZonesOut,
+)
+from app.schemas.plan import Plan
+from app.services import ballistic as ballistic_service
+from app.services import drift as drift_service
+from app.services.ballistic import MotorLookup
+from app.services.convert import ALTITUDE_TO_M
+
+MEANINGS = {
+    "green": "where the rocket lands if all goes to plan: the drift's probability ellipse "
+    "around the mean landing point, grown by the margin",
+    "blue": "deployment fails after a good launch: the expected ballistic range at the "
+    "intended launch angle",
+    "amber": "motor misfire, recovery works: half the maximum ballistic range",
+    "red": "misfire and recovery fails: the maximum ballistic range",
+}
+
+
+def _timestamp(value: datetime | None) -> float | None:
+    if value is None:
+        return None
+    # A time without a zone is taken as UTC (forecasts and F214s are in UTC).
+    return (value if value.tzinfo else value.replace(tzinfo=UTC)).timestamp()
+
+
+def _information(plan: Plan) -> list[Any]:
+    wind = plan.wind
+    if wind is None:
+        return information_findings(has_wind=False)
+    to_m = ALTITUDE_TO_M[wind.altitude_unit]
+    return information_findings(
+        has_wind=True,
+        launch_time_s=_timestamp(plan.flight.launch_time),
+        valid_from_s=_timestamp(wind.valid_from),
+        valid_to_s=_timestamp(wind.valid_to),
+        apogee_m_amsl=plan.site.elevation_m + plan.flight.apogee_m_agl,
+        wind_top_m_amsl=max(level.altitude for level in wind.levels) * to_m,
+        extension_enabled=wind.extension is None or wind.extension.enabled,
+    )
+
+
+def _features(plan: Plan, projection: SiteProjection | None) -> list[SiteFeature] | None:
+    if plan.features is None:
+        return None
+    return parse_features(plan.features, projection)
+
+
+def _nearest_dwelling_m(
+    plan: Plan, features: list[SiteFeature] | None, warnings: list[str]
+) -> float | None:
+    """The nearer of the plan's figure and the features' habitation (metres from the site)."""
+    given = plan.site.distance_to_nearest_dwelling_m
+    homes = [f for f in features or [] if f.kind in HABITATION]
+    if not homes:
+        return given
+    found = min(float(Point(0, 0).distance(f.geometry)) for f in homes)
+    if given is not None and found < given:
+        warnings.append(
+            f"the site features put habitation {found:,.0f} m from the launch site, nearer "
+            f"than site.distance_to_nearest_dwelling_m ({given:,.0f} m): the nearer is used"
+        )
+    return found if given is None else min(given, found)
+
+
+def _share_inside(
+    polygon: BaseGeometry, east: NDArray[np.float64] | None, north: NDArray[np.float64] | None
+) -> float | None:
+    if east is None or north is None or len(east) == 0 or polygon.is_empty:
+        return None if east is None else 0.0
+    return float(np.mean(shapely.intersects_xy(polygon, east, north)))
+
+
+def _zone_geometry(zone: Zone) -> BaseGeometry:
+    """The zone's polygon; a zero-radius circle is the site point itself."""
+    if zone.polygon.is_empty:
+        return Point(zone.center_east_m, zone.center_north_m)
+    return zone.polygon
+
+
+def _zone_out(
+    zone: Zone,
+    projection: SiteProjection | None,
+    east: NDArray[np.float64] | None,
+    north: NDArray[np.float64] | None,
+    fraction_in_ellipse: float | None = None,
+) -> ZoneOut:
+    geometry = _zone_geometry(zone)
+    lonlat = None
+    if projection is not None:
+        lonlat = geometry_json(projection.geometry_to_lonlat(geometry), "lonlat")
+    ellipse = None
+    if zone.ellipse is not None:
+        e = zone.ellipse
+        ellipse = GreenEllipse(
+            probability=zone.probability or 0.0,
+            fraction_inside=fraction_in_ellipse if fraction_in_ellipse is not None else 0.0,
+            center_east_m=e.center_east_m,
+            center_north_m=e.center_north_m,
+            semi_major_m=e.semi_major_m,
+            semi_minor_m=e.semi_minor_m,
+            major_axis_bearing_deg=e.major_axis_bearing_deg,
+            margin_m=zone.margin_m,
+            margin_percent=zone.margin_percent,
+        )
+    return ZoneOut(
+        name=zone.name,  # type: ignore[arg-type]
+        shape="circle" if zone.radius_m is not None else "ellipse",
+        meaning=MEANINGS[zone.name],
+        center_east_m=zone.center_east_m,
+        center_north_m=zone.center_north_m,
+        radius_m=zone.radius_m,
+        ellipse=ellipse,
+        area_m2=float(zone.polygon.area),
+        fraction_of_landings_inside=_share_inside(zone.polygon, east, north),
+        geometry_local=geometry_json(geometry, "local_m"),
+        geometry=lonlat,
+    )
+
+
+def _decision_out(decision: Decision) -> DecisionOut:
+    findings = [
+        FindingOut(
+            rule=f.rule,
+            zone=f.zone,  # type: ignore[arg-type]
+            feature=f.feature,
+            severity=f.severity,  # type: ignore[arg-type]
+            probability=f.probability,
+            message=f.message,
+        )
+        for f in decision.findings
+    ]
+    return DecisionOut(
+        status=decision.status,  # type: ignore[arg-type]
+        findings=findings,
+        features_checked=decision.features_checked,
+        site_features_checked=decision.features_checked > 0,
+    )
+
+
+def run(plan: Plan, *, motors: MotorLookup | None = None) -> AssessAnswer:
+    """Drift, ballistic, zones and the launch / no-launch decision of ``plan``.
+
+    ``motors`` looks up an uploaded motor's .eng text by id (as for the ballistic service).
+    """
+    site = plan.site
+    projection = SiteProjection(site.lat, site.lon) if site.has_coordinates else None  # type: ignore[arg-type]
+    features = _features(plan, projection)
+    warnings: list[str] = []
+    nearest = _nearest_dwelling_m(plan, features, warnings)
+
+    drift_run = drift_service.simulate(plan) if plan.wind is not None else None
+    ballistic = ballistic_service.run(plan, nearest_dwelling_m=nearest, motors=motors)
+
+    east = north = None
+    green_ellipse = None
+    fraction_in_ellipse = None
+    if drift_run is not None:
+        east, north = drift_run.result.landing_east_m, drift_run.result.landing_north_m
+        green_ellipse, fraction_in_ellipse = drift_service.green_ellipse(
+            drift_run, plan.zones.green_probability
+        )
+    else:
+        warnings.append("no wind profile: no drift was run and there is no green zone")
+    zones = build_zones(
+        green_ellipse,
+        expected_range_m=ballistic.expected_range_m,
+        half_max_range_m=ballistic.half_max_range_m,
+        max_range_m=ballistic.max_range_m,
+        green_margin_m=plan.zones.green_margin_m,
+        green_margin_percent=plan.zones.green_margin_percent,
+        green_probability=plan.zones.green_probability,
+    )
+    warnings.extend(zones.warnings)
+    amber_radius = zones.amber.radius_m or 0.0
+    decision = decide(
+        zones,
+        features,
+        east,
+        north,
+        feature_distance_m=plan.zones.feature_distance_m,
+        amber_edge_m=amber_radius * plan.zones.amber_edge_percent / 100.0,
+        amber_edge_max_dwellings=plan.zones.amber_edge_max_dwellings,
+        information=_information(plan),
+    )
+    zones_out = _zones_out(zones, projection, east, north, fraction_in_ellipse)
+    warnings.extend(_antimeridian_warning(zones_out))
+    return AssessAnswer(
+        site=SiteOut(name=site.name, lat=site.lat, lon=site.lon, elevation_m=site.elevation_m),
+        frame="lonlat" if projection is not None else "local_m",
+        drift=drift_run.answer if drift_run is not None else None,
+        ballistic=ballistic,
+        zones=zones_out,
+        decision=_decision_out(decision),
+        nearest_dwelling_m=nearest,
+        warnings=warnings,
+    )
+
+
+def _antimeridian_warning(zones: ZonesOut) -> list[str]:
+    """RFC 7946 asks for geometry crossing the antimeridian to be split; this export does
+    not split it, so say so (local metres are unaffected)."""
+    for zone in (zones.red, zones.amber, zones.blue, zones.green):
+        if zone is not None and zone.geometry is not None:
+            lons = shapely.get_coordinates(shape(zone.geometry))[:, 0]
+            if len(lons) and lons.max() - lons.min() > 180.0:
+                return [
+                    f"the {zone.name} zone crosses the antimeridian: its lon/lat polygon is not "
+                    "split as RFC 7946 asks; use the local-metre geometry"
+                ]
+    return []
+
+
+def _zones_out(
+    zones: ZoneSet,
+    projection: SiteProjection | None,
+    east: NDArray[np.float64] | None,
+    north: NDArray[np.float64] | None,
+    fraction_in_ellipse: float | None,
+) -> ZonesOut:
+    green = None
+    if zones.green is not None:
+        green = _zone_out(zones.green, projection, east, north, fraction_in_ellipse)
+    return ZonesOut(
+        green=green,
+        blue=_zone_out(zones.blue, projection, east, north),
+        amber=_zone_out(zones.amber, projection, east, north),
+        red=_zone_out(zones.red, projection, east, north),
+    )
+
+
+# -- summary and exports ---------------------------------------------------------------------
+
+
+def summary(answer: AssessAnswer) -> str:
+    """A short human summary: the decision, the zones, every finding."""
+    d = answer.decision
+    lines = [f"{answer.site.name}: {d.status.upper().replace('_', '-')}"]
+    z = answer.zones
+    if z.green is not None and z.green.ellipse is not None:
+        e = z.green.ellipse
+        lines.append(
+            f"  green: {e.probability:.1%} ellipse {e.semi_major_m:,.0f} x "
+            f"{e.semi_minor_m:,.0f} m (semi-axes, major axis {e.major_axis_bearing_deg:.0f} "
+            f"deg) centred {e.center_east_m:,.0f} m E, {e.center_north_m:,.0f} m N"
+            + (f", margin {e.margin_m:,.0f} m" if e.margin_m else "")
+        )
+    else:
+        lines.append("  green: none (no drift)")
+    for zone in (z.blue, z.amber, z.red):
+        lines.append(f"  {zone.name}: circle of {zone.radius_m or 0:,.0f} m")
+    for f in d.findings:
+        lines.append(f"  [{f.severity}] {f.rule}/{f.zone or '-'}: {f.message}")
+    for w in answer.warnings:
+        lines.append(f"  warning: {w}")
+    return "\n".join(lines)
+
+
+def _projection(answer: AssessAnswer) -> SiteProjection | None:
+    site = answer.site
+    if site.lat is None or site.lon is None:
+        return None
+    return SiteProjection(site.lat, site.lon)
+
+
+def _zone_properties(zone: ZoneOut, status: str) -> dict[str, Any]:
+    props: dict[str, Any] = {
+        "layer": "zone",
+        "zone": zone.name,
+        "shape": zone.shape,
+        "meaning": zone.meaning,
+        "decision": status,
+    }
+    if zone.radius_m is not None:
+        props["radius_m"] = zone.radius_m
+    if zone.ellipse is not None:
+        props.update({k: v for k, v in zone.ellipse.model_dump().items() if k != "fraction_inside"})
+    props["description"] = _zone_description(zone)
+    return props
+
+
+def _zone_description(zone: ZoneOut) -> str:
+    if zone.radius_m is not None:
+        return f"{zone.meaning}; radius {zone.radius_m:,.0f} m around the launch site"
+    e = zone.ellipse
+    assert e is not None
+    return (
+        f"{zone.meaning}; {e.probability:.1%} ellipse, semi-axes {e.semi_major_m:,.0f} x "
+        f"{e.semi_minor_m:,.0f} m, margin {e.margin_m:,.0f} m and {e.margin_percent:g}%"
+    )
+
+
+def _zones(answer: AssessAnswer) -> list[ZoneOut]:
+    z = answer.zones
+    return [zone for zone in (z.red, z.amber, z.blue, z.green) if zone is not None]
+
+
+def _points(answer: AssessAnswer, lonlat: bool) -> list[MapShape]:
+    projection = _projection(answer) if lonlat else None
+
+    def place(east: float, north: float) -> Point:
+        if projection is None:
+            return Point(east, north)
+        lon, lat = projection.to_lonlat(east, north)
+        return Point(float(lon), float(lat))
+
+    site = answer.site
+    out = [
+        MapShape(
+            f"Launch site: {site.name}",
+            place(0.0, 0.0),
+            {"layer": "launch_site", "description": f"elevation {site.elevation_m:,.0f} m AMSL"},
+        )
+    ]
+    if answer.drift is not None:
+        m = answer.drift.mean_landing
+        out.append(
+            MapShape(
+                "Mean landing point",
+                place(m.east_m, m.north_m),
+                {
+                    "layer": "mean_landing",
+                    "range_m": m.range_m,
+                    "bearing_deg": m.bearing_deg,
+                    "description": f"{m.range_m:,.0f} m from the launch site, bearing "
+                    f"{m.bearing_deg:.0f} deg",
+                },
+            )
+        )
+    return out
+
+
+def _landing_points(answer: AssessAnswer, lonlat: bool) -> NDArray[np.float64] | None:
+    if answer.drift is None or not answer.drift.landing_points:
+        return None
+    points = np.asarray(answer.drift.landing_points, dtype=float)
+    projection = _projection(answer) if lonlat else None
+    if projection is None:
+        return points
+    lon, lat = projection.to_lonlat(points[:, 0], points[:, 1])
+    return np.column_stack([lon, lat])
+
+
+def zones_geojson(answer: AssessAnswer) -> dict[str, Any]:
+    """The zones, launch site, mean landing point and landing scatter as RFC 7946 GeoJSON.
+
+    Lon/lat when the site has coordinates; otherwise local metres, said so in ``frame``.
+    """
+    lonlat = answer.frame == "lonlat"
+    status = answer.decision.status
+    shapes = [
+        MapShape(
+            f"{zone.name} zone",
+            shape(zone.geometry if lonlat and zone.geometry else zone.geometry_local),
+            _zone_properties(zone, status),
+        )
+        for zone in _zones(answer)
+    ]
+    shapes += _points(answer, lonlat)
+    return zones_feature_collection(
+        shapes,
+        frame="lonlat" if lonlat else "local_m",
+        landing_points=_landing_points(answer, lonlat),
+        properties={"site": answer.site.name},
+    )
+
+
+def zones_kml(answer: AssessAnswer) -> str:
+    """The zones as KML for Google Earth (needs the site's lat and lon)."""
+    if answer.frame != "lonlat":
+        raise PlanError.single(
+            "site.lat",
+            "KML needs the site's lat and lon: Google Earth places everything by "
+            "longitude and latitude (the GeoJSON export works in local metres)",
+        )
+    status = answer.decision.status
+    zones = []
+    for zone in _zones(answer):
+        assert zone.geometry is not None
+        zones.append(MapShape(zone.name, shape(zone.geometry), _zone_properties(zone, status)))
+    verdict = status.upper().replace("_", "-")
+    return kml_document(
+        title=f"{answer.site.name}: touchdown zones ({verdict})",
+        description="; ".join(f.message for f in answer.decision.findings) or "no findings",
+        zones=zones,
+        points=_points(answer, lonlat=True),
+        landing_points=_landing_points(answer, lonlat=True),
+    )
