@@ -1,7 +1,58 @@
-"""JSON routes for window (API.md); the issue that builds them adds the routes."""
+"""POST /api/v1/window (API.md): the decision and green zone for each hour of a day."""
 
 from __future__ import annotations
 
+from datetime import datetime
+
+import httpx
 from fastapi import APIRouter
+from starlette.concurrency import run_in_threadpool
+
+from app.config import Settings
+from app.errors import PlanError
+from app.schemas.plan import Plan, Wind
+from app.schemas.window import WindowAnswer, WindowRequest
+from app.services import window as service
+from app.web.api.wind import TransportDep
+from app.web.deps import RunnerDep, SettingsDep, check_sample_cap
 
 router = APIRouter(prefix="/api/v1", tags=["window"])
+
+
+@router.post("/window", response_model=WindowAnswer)
+async def launch_window(
+    body: WindowRequest, settings: SettingsDep, runner: RunnerDep, transport: TransportDep
+) -> WindowAnswer:
+    """The plan with ``hours`` ([{time, wind}], as /wind/forecast answers) or a ``date``
+    (the site's forecast is fetched): per hour the status, green zone, mean landing point
+    and the surface wind against the 20 mph limit."""
+    plan = body.plan()
+    check_sample_cap(plan, settings)
+    hours = await window_hours(body, plan, settings, transport)
+    service.check_hours(hours)
+    # One runner job per hour: each stays inside the request timeout, and other users'
+    # runs interleave with a long window instead of waiting behind it.
+    results = [await runner.run(service.assess_hour, plan, when, wind) for when, wind in hours]
+    return service.combine(plan, results)
+
+
+async def window_hours(
+    body: WindowRequest, plan: Plan, settings: Settings, transport: httpx.BaseTransport | None
+) -> list[tuple[datetime, Wind]]:
+    """The hours given, or the forecast of the day fetched for the site."""
+    if body.hours is not None and body.date is not None:
+        raise PlanError.single("date", "give hours or a date, not both")
+    if body.hours is not None:
+        return [(h.time, h.wind) for h in body.hours]
+    if body.date is None:
+        raise PlanError.single(
+            "hours", "give hours ([{time, wind}] as /api/v1/wind/forecast answers) or a date"
+        )
+    return await run_in_threadpool(
+        service.forecast_hours,
+        plan,
+        body.date,
+        base_url=settings.forecast_url,
+        timeout_s=settings.forecast_timeout_s,
+        transport=transport,
+    )

@@ -1,0 +1,216 @@
+"""The launch-window planner: the plan assessed with each hour's wind across a day.
+
+For every hour (a ``{time, wind}`` pair, as the forecast gives them) the plan is run
+through the assess service with that wind and ``flight.launch_time`` at that hour, and
+``flight.surface_wind_ms`` set to the hour's surface wind (so the ballistic rules see the
+day's wind, not a fixed one). The hour's status is the assess decision, made ``no_go`` when
+the surface wind is over the 20 mph limit of the safety codes (NAR / UKRA: no launch in
+surface winds above 20 mph). The surface wind is the profile's lowest level when it lies
+within ``SURFACE_LEVEL_MAX_M_AGL`` of the site (a forecast's 10 m wind); a profile that
+starts higher (an FB bulletin starts at 3,000 ft) falls back to the plan's own
+``flight.surface_wind_ms``, and without that the hour says the surface wind is unknown.
+"""
+
+from __future__ import annotations
+
+import importlib
+from collections.abc import Callable, Sequence
+from datetime import date, datetime
+from typing import Any
+
+import httpx
+
+from app.errors import FieldError, PlanError
+from app.schemas.assess import AssessAnswer, FindingOut, SiteOut
+from app.schemas.plan import Plan, Wind
+from app.schemas.window import SurfaceWind, WindowAnswer, WindowHour
+from app.services import forecast
+
+SURFACE_WIND_LIMIT_MPH = 20.0
+MPH_MS = 0.44704
+SURFACE_LEVEL_MAX_M_AGL = 100.0
+ALTITUDE_TO_M = {"ft": 0.3048, "m": 1.0}
+SPEED_TO_MS = {"kt": 1852.0 / 3600.0, "mph": MPH_MS, "ms": 1.0, "kmh": 1.0 / 3.6}
+MAX_HOURS = 48
+FORECAST_TOP_MARGIN_M = 500.0
+
+AssessFn = Callable[[Plan], AssessAnswer]
+
+
+def default_assess() -> AssessFn:
+    """The assess service's ``run`` (imported on use: the window needs nothing else of it)."""
+    run: AssessFn = importlib.import_module("app.services.assess").run
+    return run
+
+
+def run(
+    plan: Plan, hours: Sequence[tuple[datetime, Wind]], *, assess: AssessFn | None = None
+) -> WindowAnswer:
+    """Assess ``plan`` at each of ``hours`` and put the answers on one timeline."""
+    check_hours(hours)
+    assess_fn = assess or default_assess()
+    results = [assess_hour(plan, when, wind, assess=assess_fn) for when, wind in hours]
+    return combine(plan, results)
+
+
+def forecast_hours(
+    plan: Plan,
+    day: date,
+    *,
+    base_url: str,
+    timeout_s: float,
+    transport: httpx.BaseTransport | None = None,
+) -> list[tuple[datetime, Wind]]:
+    """The site's forecast for ``day``, levels up to the apogee (plus a margin)."""
+    if plan.site.lat is None or plan.site.lon is None:
+        raise PlanError.single("site.lat", "needed (with site.lon) to fetch the day's forecast")
+    top = plan.site.elevation_m + plan.flight.apogee_m_agl + FORECAST_TOP_MARGIN_M
+    fetched = forecast.fetch_day(
+        plan.site.lat,
+        plan.site.lon,
+        day,
+        base_url=base_url,
+        timeout_s=timeout_s,
+        top_m_amsl=top,
+        elevation_m=plan.site.elevation_m,
+        transport=transport,
+    )
+    return [(h.time, h.wind) for h in fetched]
+
+
+def check_hours(hours: Sequence[tuple[datetime, Wind]]) -> None:
+    if not hours:
+        raise PlanError.single("hours", "no hour to assess: give hours or a date")
+    if len(hours) > MAX_HOURS:
+        raise PlanError.single("hours", f"{len(hours)} hours: at most {MAX_HOURS} in one window")
+    seen: set[datetime] = set()
+    for i, (when, _wind) in enumerate(hours):
+        if when in seen:
+            raise PlanError.single(f"hours.{i}.time", f"{when.isoformat()} is given twice")
+        seen.add(when)
+
+
+def hour_plan(plan: Plan, when: datetime, wind: Wind, surface_ms: float | None) -> Plan:
+    """The plan as it would be flown at ``when`` with ``wind``."""
+    flight: dict[str, Any] = {"launch_time": when}
+    if surface_ms is not None:
+        flight["surface_wind_ms"] = min(surface_ms, 100.0)
+    data = plan.model_dump()
+    data["wind"] = wind.model_dump()
+    data["flight"].update(flight)
+    return Plan.model_validate(data)
+
+
+def surface_wind(plan: Plan, wind: Wind) -> SurfaceWind:
+    """The hour's surface wind: the lowest level near the ground, else the plan's own."""
+    to_m = ALTITUDE_TO_M[wind.altitude_unit]
+    lowest = min(wind.levels, key=lambda lv: lv.altitude)
+    agl = lowest.altitude * to_m - plan.site.elevation_m
+    speed_ms: float | None = None
+    source = "none"
+    level_agl: float | None = None
+    if agl <= SURFACE_LEVEL_MAX_M_AGL:
+        speed_ms = lowest.speed * SPEED_TO_MS[wind.speed_unit]
+        source, level_agl = "profile", agl
+    elif plan.flight.surface_wind_ms is not None:
+        speed_ms, source = plan.flight.surface_wind_ms, "plan"
+    mph = None if speed_ms is None else speed_ms / MPH_MS
+    return SurfaceWind(
+        speed_ms=speed_ms,
+        speed_mph=mph,
+        limit_mph=SURFACE_WIND_LIMIT_MPH,
+        within_limit=None if mph is None else mph <= SURFACE_WIND_LIMIT_MPH,
+        level_m_agl=level_agl,
+        source=source,  # type: ignore[arg-type]
+    )
+
+
+def assess_hour(
+    plan: Plan, when: datetime, wind: Wind, *, assess: AssessFn | None = None
+) -> WindowHour:
+    """One hour of the window (the unit of work the web runs on its runner)."""
+    surface = surface_wind(plan, wind)
+    try:
+        answer = (assess or default_assess())(hour_plan(plan, when, wind, surface.speed_ms))
+    except PlanError as exc:
+        raise PlanError(
+            [FieldError(e.field, f"{when:%Y-%m-%d %H:%MZ}: {e.message}") for e in exc.errors]
+        ) from exc
+    findings = list(answer.decision.findings)
+    warnings = list(answer.warnings)
+    status = answer.decision.status
+    if surface.within_limit is False:
+        status = "no_go"
+        findings.append(
+            FindingOut(
+                rule="surface_wind",
+                zone=None,
+                feature=None,
+                severity="no_go",
+                probability=None,
+                message=(
+                    f"surface wind {surface.speed_mph:.1f} mph is above the "
+                    f"{SURFACE_WIND_LIMIT_MPH:g} mph limit"
+                ),
+            )
+        )
+    elif surface.within_limit is None:
+        warnings.append(
+            "surface wind unknown: the profile has no level near the ground and the plan "
+            "gives no flight.surface_wind_ms; check it against the 20 mph limit by hand"
+        )
+    return WindowHour(
+        time=when,
+        status=status,
+        assess_status=answer.decision.status,
+        surface_wind=surface,
+        mean_landing=answer.drift.mean_landing if answer.drift is not None else None,
+        green=answer.zones.green,
+        findings=findings,
+        wind_source=wind.source,
+        wind_valid_from=wind.valid_from,
+        wind_valid_to=wind.valid_to,
+        warnings=warnings,
+    )
+
+
+def combine(plan: Plan, hours: list[WindowHour]) -> WindowAnswer:
+    site = SiteOut(
+        name=plan.site.name, lat=plan.site.lat, lon=plan.site.lon, elevation_m=plan.site.elevation_m
+    )
+    go = [h.time for h in hours if h.status == "go"]
+    return WindowAnswer(
+        site=site,
+        surface_wind_limit_mph=SURFACE_WIND_LIMIT_MPH,
+        hours=hours,
+        go_hours=go,
+        summary=summary_text(hours),
+    )
+
+
+def summary_text(hours: Sequence[WindowHour]) -> str:
+    counts = {s: sum(h.status == s for h in hours) for s in ("go", "judgement", "no_go")}
+    go = [h.time for h in hours if h.status == "go"]
+    text = (
+        f"{len(hours)} hours: {counts['go']} go, {counts['judgement']} RSO judgement, "
+        f"{counts['no_go']} no go"
+    )
+    if go:
+        text += f"; go hours {', '.join(f'{t:%H:%M}' for t in go)} UTC"
+    return text
+
+
+def summary(answer: WindowAnswer) -> str:
+    """A few lines for the CLI: one per hour."""
+    lines = [answer.summary]
+    for h in answer.hours:
+        wind = "?" if h.surface_wind.speed_mph is None else f"{h.surface_wind.speed_mph:.1f} mph"
+        landing = (
+            "-"
+            if h.mean_landing is None
+            else f"{h.mean_landing.range_m:.0f} m at {h.mean_landing.bearing_deg:.0f} deg"
+        )
+        lines.append(
+            f"{h.time:%Y-%m-%d %H:%MZ}  {h.status:9}  surface {wind:>9}  landing {landing}"
+        )
+    return "\n".join(lines)

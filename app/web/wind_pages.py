@@ -1,0 +1,326 @@
+"""The wind pages: paste or upload a profile and see it read back as a table; the launch
+window across a day as a timeline.
+
+Each page's data is built by one function and served as HTML or, with
+``Accept: application/json``, as JSON (the same dict). The forms post here with the CSRF
+token of app.web.auth; they change nothing on the server, so no login is asked for.
+"""
+
+from __future__ import annotations
+
+import json
+from datetime import date as Date
+from datetime import datetime
+from typing import Any
+
+from fastapi import APIRouter, Request
+from fastapi.responses import JSONResponse, Response
+from starlette.concurrency import run_in_threadpool
+from starlette.datastructures import FormData, UploadFile
+
+from app.config import Settings
+from app.errors import FieldError, PlanError, ServiceUnavailable
+from app.schemas.plan import Plan, Wind
+from app.schemas.window import WindowAnswer
+from app.services import wind as wind_service
+from app.services import window as window_service
+from app.web.api.wind import ForecastAnswer, forecast_transport
+from app.web.auth import check_page_write, render_form_page
+from app.web.deps import RunnerDep, SettingsDep, check_sample_cap
+from app.web.errors import field_errors_from_pydantic
+
+router = APIRouter(tags=["pages"])
+
+MPH_MS = 0.44704
+STATUS_COLOURS = {"go": "#1a7f37", "judgement": "#b35900", "no_go": "#c62828"}
+STATUS_WORDS = {"go": "GO", "judgement": "RSO judgement", "no_go": "NO GO"}
+
+
+# -- data of the pages (the JSON twin is exactly this) -------------------------------------
+
+
+def wind_table(wind: Wind) -> list[dict[str, Any]]:
+    """The parsed profile as rows for the page's table, highest level first."""
+    return [
+        {
+            "altitude": lv.altitude,
+            "direction_deg": lv.direction_deg,
+            "speed": lv.speed,
+            "variable": lv.variable,
+            "temperature_c": lv.temperature_c,
+            "sigma_speed": lv.sigma_speed,
+        }
+        for lv in sorted(wind.levels, key=lambda lv: lv.altitude, reverse=True)
+    ]
+
+
+def parse_page_data(wind: Wind | None = None) -> dict[str, Any]:
+    data: dict[str, Any] = {"formats": wind_service.FORMATS, "wind": None}
+    if wind is not None:
+        data["wind"] = wind.model_dump(mode="json")
+        data["table"] = wind_table(wind)
+    return data
+
+
+def window_figures(answer: WindowAnswer) -> dict[str, Any]:
+    """Plotly figure dicts: the surface wind against its limit, and the landings and green
+    zones of each hour on the zones plot (km east / north of the launch site)."""
+    times = [h.time.strftime("%H:%M") for h in answer.hours]
+    mph = [h.surface_wind.speed_mph for h in answer.hours]
+    colours = [STATUS_COLOURS[h.status] for h in answer.hours]
+    timeline = {
+        "data": [
+            {
+                "type": "bar",
+                "x": times,
+                "y": mph,
+                "marker": {"color": colours},
+                "name": "surface wind (mph)",
+                "text": [STATUS_WORDS[h.status] for h in answer.hours],
+                "hovertemplate": "%{x} UTC: %{y:.1f} mph, %{text}<extra></extra>",
+            },
+            {
+                "type": "scatter",
+                "mode": "lines",
+                "x": times,
+                "y": [answer.surface_wind_limit_mph] * len(times),
+                "line": {"color": "#c62828", "dash": "dash"},
+                "name": f"{answer.surface_wind_limit_mph:g} mph limit",
+            },
+        ],
+        "layout": {
+            "title": {"text": "Surface wind and status per hour (UTC)"},
+            "xaxis": {"title": {"text": "hour (UTC)"}, "type": "category"},
+            "yaxis": {"title": {"text": "surface wind (mph)"}, "rangemode": "tozero"},
+            "legend": {"orientation": "h"},
+            "margin": {"t": 50, "r": 20, "b": 50, "l": 60},
+        },
+        "config": {"displaylogo": False, "responsive": True},
+    }
+    traces: list[dict[str, Any]] = []
+    for hour in answer.hours:
+        if hour.green is None:
+            continue
+        ring = hour.green.geometry_local.get("coordinates", [[]])[0]
+        traces.append(
+            {
+                "type": "scatter",
+                "mode": "lines",
+                "x": [round(p[0] / 1000, 4) for p in ring],
+                "y": [round(p[1] / 1000, 4) for p in ring],
+                "line": {"color": STATUS_COLOURS[hour.status], "width": 1},
+                "name": f"green {hour.time:%H:%M}",
+                "legendgroup": "green",
+                "showlegend": False,
+                "hoverinfo": "name",
+            }
+        )
+    landed = [h for h in answer.hours if h.mean_landing is not None]
+    traces.append(
+        {
+            "type": "scatter",
+            "mode": "lines+markers+text",
+            "x": [round(h.mean_landing.east_m / 1000, 4) for h in landed if h.mean_landing],
+            "y": [round(h.mean_landing.north_m / 1000, 4) for h in landed if h.mean_landing],
+            "text": [f"{h.time:%H}" for h in landed],
+            "textposition": "top center",
+            "marker": {"color": [STATUS_COLOURS[h.status] for h in landed], "size": 9},
+            "line": {"color": "#555", "width": 1},
+            "name": "mean landing point by hour (UTC)",
+        }
+    )
+    traces.append(
+        {
+            "type": "scatter",
+            "mode": "markers",
+            "x": [0],
+            "y": [0],
+            "marker": {"symbol": "star", "size": 14, "color": "#000"},
+            "name": "launch site",
+        }
+    )
+    zones = {
+        "data": traces,
+        "layout": {
+            "title": {"text": "Green zone and mean landing point through the day"},
+            "xaxis": {"title": {"text": "km east"}, "zeroline": True},
+            "yaxis": {"title": {"text": "km north"}, "scaleanchor": "x", "zeroline": True},
+            "legend": {"orientation": "h"},
+            "margin": {"t": 50, "r": 20, "b": 50, "l": 60},
+        },
+        "config": {"displaylogo": False, "responsive": True},
+    }
+    return {"timeline": timeline, "window_zones": zones}
+
+
+def window_page_data(answer: WindowAnswer) -> dict[str, Any]:
+    return {
+        "window": answer.model_dump(mode="json"),
+        "figures": window_figures(answer),
+    }
+
+
+# -- helpers -------------------------------------------------------------------------------
+
+
+def _wants_json(request: Request) -> bool:
+    accept = request.headers.get("accept", "")
+    return "application/json" in accept and "text/html" not in accept
+
+
+def _text(form: FormData, key: str) -> str:
+    value = form.get(key)
+    return value.strip() if isinstance(value, str) else ""
+
+
+async def _upload_text(form: FormData, key: str, max_bytes: int) -> str | None:
+    upload = form.get(key)
+    if not isinstance(upload, UploadFile) or not upload.filename:
+        return None
+    data = await upload.read(max_bytes + 1)
+    if len(data) > max_bytes:
+        raise PlanError.single(key, f"larger than the limit of {max_bytes} bytes")
+    try:
+        return data.decode("utf-8-sig")
+    except UnicodeDecodeError:
+        return data.decode("latin-1")
+
+
+def _date(form: FormData, key: str) -> Date | None:
+    text = _text(form, key)
+    if not text:
+        return None
+    try:
+        return Date.fromisoformat(text)
+    except ValueError as exc:
+        raise PlanError.single(key, f"{text!r} is not a date (YYYY-MM-DD)") from exc
+
+
+def _page(
+    request: Request,
+    name: str,
+    data: dict[str, Any],
+    form: dict[str, str],
+    errors: list[FieldError] | None = None,
+) -> Response:
+    status = 422 if errors else 200
+    if _wants_json(request):
+        if errors:
+            return JSONResponse({"errors": [e.as_dict() for e in errors]}, status)
+        return JSONResponse(data, status)
+    context = {
+        **data,
+        "form": form,
+        "errors": [e.as_dict() for e in errors or []],
+        "error_fields": {e.field for e in errors or []},
+        "active": "wind",
+        "status_words": STATUS_WORDS,
+    }
+    return render_form_page(request, name, context, status)
+
+
+# -- wind: paste or upload, read back as a table -------------------------------------------
+
+
+@router.get("/wind", response_class=Response)
+def wind_page(request: Request) -> Response:
+    return _page(request, "wind_parse.html", parse_page_data(), {"format": "f214"})
+
+
+@router.post("/wind", response_class=Response)
+async def wind_parse_form(request: Request, settings: SettingsDep) -> Response:
+    form = await request.form()
+    check_page_write(request, form, login=False)
+    echo = {k: _text(form, k) for k in ("format", "text", "station", "date")}
+    try:
+        uploaded = await _upload_text(form, "file", settings.max_upload_bytes)
+        text = uploaded if uploaded is not None else _text(form, "text")
+        if uploaded is not None:
+            echo["text"] = uploaded
+        wind = wind_service.parse(
+            echo["format"] or "f214",
+            text,
+            echo["station"] or None,
+            reference_date=_date(form, "date"),
+        )
+    except PlanError as exc:
+        return _page(request, "wind_parse.html", parse_page_data(), echo, exc.errors)
+    return _page(request, "wind_parse.html", parse_page_data(wind), echo)
+
+
+# -- the launch window ---------------------------------------------------------------------
+
+
+@router.get("/window", response_class=Response)
+def window_page(request: Request) -> Response:
+    return _page(request, "wind_window.html", {"window": None}, {"source": "forecast"})
+
+
+def _plan_from(form: FormData) -> Plan:
+    text = _text(form, "plan")
+    if not text:
+        raise PlanError.single("plan", "paste the plan (JSON, as rsoplan example prints)")
+    try:
+        return Plan.model_validate(json.loads(text))
+    except json.JSONDecodeError as exc:
+        raise PlanError.single("plan", f"not JSON: {exc.msg} (line {exc.lineno})") from exc
+    except ValueError as exc:
+        errors = getattr(exc, "errors", None)
+        if callable(errors):
+            found = field_errors_from_pydantic(errors())
+            raise PlanError([FieldError(f"plan.{e.field}", e.message) for e in found]) from exc
+        raise PlanError.single("plan", str(exc)) from exc
+
+
+@router.post("/window", response_class=Response)
+async def window_form(request: Request, settings: SettingsDep, runner: RunnerDep) -> Response:
+    form = await request.form()
+    check_page_write(request, form, login=False)
+    echo = {k: _text(form, k) for k in ("plan", "source", "date", "hours")}
+    try:
+        plan = _plan_from(form)
+        check_sample_cap(plan, settings)
+        if echo["source"] == "hours":
+            hours = _hours_from(echo["hours"])
+        else:
+            hours = await _forecast_hours(request, plan, _date(form, "date"), settings)
+        window_service.check_hours(hours)
+        results = [
+            await runner.run(window_service.assess_hour, plan, when, wind) for when, wind in hours
+        ]
+        answer = window_service.combine(plan, results)
+    except PlanError as exc:
+        return _page(request, "wind_window.html", {"window": None}, echo, exc.errors)
+    except ServiceUnavailable as exc:
+        error = FieldError("service", str(exc))
+        return _page(request, "wind_window.html", {"window": None}, echo, [error])
+    return _page(request, "wind_window.html", window_page_data(answer), echo)
+
+
+def _hours_from(text: str) -> list[tuple[datetime, Wind]]:
+    if not text:
+        raise PlanError.single("hours", "paste the hours (the JSON /api/v1/wind/forecast gives)")
+    try:
+        parsed = ForecastAnswer.model_validate_json(text)
+    except ValueError as exc:
+        errors = getattr(exc, "errors", None)
+        if callable(errors):
+            found = field_errors_from_pydantic(errors())
+            raise PlanError([FieldError(f"hours.{e.field}", e.message) for e in found]) from exc
+        raise PlanError.single("hours", str(exc)) from exc
+    return [(h.time, h.wind) for h in parsed.hours]
+
+
+async def _forecast_hours(
+    request: Request, plan: Plan, day: Date | None, settings: Settings
+) -> list[tuple[datetime, Wind]]:
+    if day is None:
+        raise PlanError.single("date", "give the day of the launch (YYYY-MM-DD, UTC)")
+    return await run_in_threadpool(
+        window_service.forecast_hours,
+        plan,
+        day,
+        base_url=settings.forecast_url,
+        timeout_s=settings.forecast_timeout_s,
+        transport=forecast_transport(request),
+    )

@@ -1,0 +1,75 @@
+"""The wind page: paste or upload, the profile read back as a table (real app, real forms)."""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+from fastapi.testclient import TestClient
+
+FIXTURES = Path(__file__).resolve().parent.parent / "fixtures" / "wind"
+
+
+def _csrf(client: TestClient, path: str) -> str:
+    page = client.get(path)
+    assert page.status_code == 200
+    match = re.search(r'name="csrf_token" value="([^"]+)"', page.text)
+    assert match, "the form carries a CSRF token"
+    return match.group(1)
+
+
+def test_paste_f214_shows_the_table_source_and_validity(client: TestClient) -> None:
+    token = _csrf(client, "/wind")
+    text = (FIXTURES / "f214_bristol.txt").read_text()
+    page = client.post("/wind", data={"csrf_token": token, "format": "f214", "text": text})
+    assert page.status_code == 200, page.text
+    rows = re.findall(r"<tr>\s*<td class=\"num\">(\d+)</td>", page.text)
+    assert rows == ["24000", "18000", "10000", "5000", "2000", "1000"]
+    assert "F214 text, 6 levels, valid 09-15 UTC 2026-06-13" in page.text
+    assert "2026-06-13T09:00:00Z to 2026-06-13T15:00:00Z" in page.text
+    assert "VRB" in page.text and "direction 220 deg taken from the level at 1000 ft" in page.text
+
+
+def test_upload_fb_file(client: TestClient) -> None:
+    token = _csrf(client, "/wind")
+    page = client.post(
+        "/wind",
+        data={"csrf_token": token, "format": "fb", "station": "DEN", "date": "2026-06-12"},
+        files={"file": ("fb.txt", (FIXTURES / "fb_kwno_121200.txt").read_bytes(), "text/plain")},
+    )
+    assert page.status_code == 200, page.text
+    assert 'id="wind-station-read">DEN<' in page.text
+    assert "199 kt or more" in page.text
+
+
+def test_bad_station_is_shown_on_the_form(client: TestClient) -> None:
+    token = _csrf(client, "/wind")
+    text = (FIXTURES / "fb_kwno_121200.txt").read_text()
+    page = client.post(
+        "/wind", data={"csrf_token": token, "format": "fb", "station": "SFO", "text": text}
+    )
+    assert page.status_code == 422
+    assert "SFO not found in the bulletin" in page.text
+    assert (
+        'id="wind-station" name="station" maxlength="100" value="SFO" aria-invalid="true"'
+        in page.text
+    )
+    assert "FT  3000" in page.text  # the pasted text is kept
+
+
+def test_json_twin(client: TestClient) -> None:
+    token = _csrf(client, "/wind")
+    text = (FIXTURES / "profile_m_ms.csv").read_text()
+    answer = client.post(
+        "/wind",
+        data={"csrf_token": token, "format": "csv", "text": text},
+        headers={"Accept": "application/json"},
+    )
+    assert answer.status_code == 200
+    data = answer.json()
+    assert data["wind"]["speed_unit"] == "ms" and len(data["table"]) == 4
+
+
+def test_form_without_csrf_is_refused(client: TestClient) -> None:
+    page = client.post("/wind", data={"format": "f214", "text": "24 270 45"})
+    assert page.status_code in (400, 403)
