@@ -209,6 +209,10 @@ def run(plan: Plan, *, motors: MotorLookup | None = None) -> AssessAnswer:
         green_probability=plan.zones.green_probability,
     )
     warnings.extend(zones.warnings)
+    # The models' own warnings, repeated here so that the data pack lists them in one place.
+    if drift_run is not None:
+        warnings.extend(f"drift: {w}" for w in drift_run.answer.warnings)
+    warnings.extend(f"ballistic: {w}" for w in ballistic.warnings)
     amber_radius = zones.amber.radius_m or 0.0
     decision = decide(
         zones,

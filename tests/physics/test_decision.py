@@ -11,6 +11,8 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from shapely.geometry import LineString, MultiPoint, Point, Polygon, box
 
 from app.physics.decision import (
@@ -251,3 +253,15 @@ def test_no_green_zone_is_no_go_for_features() -> None:
     d = decide(zones, _clean(), None, None)
     assert d.status == "no_go"
     assert ("information", "green", "no_go") in _fired(d)
+
+
+@settings(max_examples=80, deadline=None)
+@given(distance=st.floats(0.0, 8000.0), bearing=st.floats(0.0, 360.0))
+def test_a_house_is_judged_by_its_distance_alone(distance: float, bearing: float) -> None:
+    # Away from green (west half-plane) the habitation rules depend only on the distance.
+    angle = math.radians(bearing)
+    house = Point(-abs(distance * math.sin(angle)), distance * math.cos(angle))
+    d = _decide([_f(9, "dwelling", house)])
+    r = math.hypot(house.x, house.y)
+    expected = "go" if r > 3000 else "judgement" if r >= 3000 - EDGE_M else "no_go"
+    assert d.status == expected

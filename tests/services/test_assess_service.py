@@ -329,3 +329,31 @@ def test_zones_across_the_antimeridian_are_flagged(plan: dict[str, Any]) -> None
     answer = assess.run(Plan.model_validate(data))
     assert any("antimeridian" in w for w in answer.warnings)
     assert not any("antimeridian" in w for w in assess.run(_plan(plan)).warnings)
+
+
+def test_model_warnings_are_repeated(base_answer: AssessAnswer) -> None:
+    assert base_answer.drift is not None and base_answer.drift.warnings
+    for w in base_answer.drift.warnings:
+        assert f"drift: {w}" in base_answer.warnings
+    for w in base_answer.ballistic.warnings:
+        assert f"ballistic: {w}" in base_answer.warnings
+
+
+def test_cli_writes_both_exports(tmp_path: Path, plan: dict[str, Any]) -> None:
+    from app.cli import main
+
+    plan_file = tmp_path / "plan.json"
+    plan_file.write_text(json.dumps(_plan(plan).model_dump(mode="json")))
+    geo, kml = tmp_path / "z.geojson", tmp_path / "z.kml"
+    assert main(["assess", str(plan_file), "--geojson", str(geo), "--kml", str(kml)]) == 0
+    assert json.loads(geo.read_text())["type"] == "FeatureCollection"
+    assert ET.fromstring(kml.read_bytes()).tag == f"{{{KML['k']}}}kml"
+
+
+def test_cli_kml_without_coordinates_exits_2(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from app.cli import main
+
+    assert main(["assess", "example", "--kml", str(tmp_path / "z.kml")]) == 2
+    assert "error: site.lat: KML needs" in capsys.readouterr().err
