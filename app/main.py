@@ -14,7 +14,7 @@ from app import __version__
 from app.config import Settings, get_settings
 from app.errors import NotFound, PlanError, ServiceUnavailable
 from app.store import Store
-from app.web import auth, pages, plan_pages, wind_pages
+from app.web import auth, middleware, pages, plan_pages, wind_pages
 from app.web.api import assess, ballistic, drift, health, motors, plans, wind, window
 from app.web.errors import error_body, field_errors_from_pydantic
 from app.web.runner import Busy, SimulationRunner, TimedOut
@@ -78,6 +78,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app.state.settings = settings
     app.state.runner = runner
     _install_error_handlers(app)
+    middleware.install(app, settings)
     auth.install(app, settings)
     for module in (health, drift, ballistic, motors, assess, wind, window, plans, pages):
         app.include_router(module.router)

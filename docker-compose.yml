@@ -1,0 +1,45 @@
+# The field set-up: `docker compose up` serves RSO Planner on http://127.0.0.1:8000 of this
+# laptop only. See README, "Field set-up with Docker".
+#
+# Settings come from the environment (or an `.env` file beside this one), e.g.
+#   RSO_API_TOKEN=...         bearer token that writes need. Set it BEFORE publishing the
+#                             port beyond this laptop: without it anyone who reaches the
+#                             port can change plans and decisions.
+#   RSO_PUBLISH=0.0.0.0:8000  let other machines on the field network reach the app
+#                             (default 127.0.0.1:8000: this laptop only)
+#   RSO_SECRET_KEY=...        keeps login sessions across restarts
+services:
+  rso-planner:
+    build: .
+    image: rso-planner:latest
+    ports:
+      - "${RSO_PUBLISH:-127.0.0.1:8000}:8000"
+    environment:
+      RSO_DB_PATH: /data/rso.sqlite3
+      RSO_HOST: 0.0.0.0
+      RSO_PORT: "8000"
+      # The app refuses a non-loopback bind without a token (app/web/auth.py); inside the
+      # container it must bind 0.0.0.0, and the port is published on 127.0.0.1 only.
+      RSO_ALLOW_REMOTE_WITHOUT_TOKEN: "1"
+      RSO_MAX_SAMPLES: "${RSO_MAX_SAMPLES:-200000}"
+      RSO_MAX_BODY_BYTES: "${RSO_MAX_BODY_BYTES:-1000000}"
+      RSO_MAX_UPLOAD_BYTES: "${RSO_MAX_UPLOAD_BYTES:-5000000}"
+      RSO_QUEUE_SIZE: "${RSO_QUEUE_SIZE:-16}"
+      RSO_REQUEST_TIMEOUT_S: "${RSO_REQUEST_TIMEOUT_S:-30}"
+      # No value: taken from the shell or .env when set there, otherwise left unset.
+      RSO_API_TOKEN:
+      RSO_SECRET_KEY:
+    volumes:
+      - rso-data:/data
+    user: "10001:10001"
+    read_only: true
+    tmpfs:
+      - /tmp
+    cap_drop:
+      - ALL
+    security_opt:
+      - no-new-privileges:true
+    restart: unless-stopped
+
+volumes:
+  rso-data:
