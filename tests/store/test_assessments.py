@@ -1,0 +1,137 @@
+"""Stage 2 with the real assess model: kept with its seed and model version, re-run to the
+same bytes, here and on another machine after an export and an import."""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import pytest
+from fastapi.testclient import TestClient
+
+from app import MODEL_VERSION
+from app.config import Settings
+from app.main import create_app
+from app.schemas.plan import Plan
+from app.services import plans as service
+from app.store import Store, canonical_json
+from tests.store.conftest import DAY_WIND
+
+# The assess service is another engineer's module; until it is in the tree these are skipped
+# (shown as skipped, not passed).
+pytest.importorskip("app.services.assess")
+
+JSON = {"content-type": "application/json"}
+
+
+def _store(client: TestClient) -> Store:
+    store: Store = client.app.state.store  # type: ignore[attr-defined]
+    return store
+
+
+def _assessed_plan(client: TestClient, plan: dict[str, Any]) -> tuple[str, dict[str, Any]]:
+    plan_id: str = client.post("/api/v1/plans", json=plan).json()["id"]
+    r = client.post(
+        f"/api/v1/plans/{plan_id}/assessments",
+        json={"wind": DAY_WIND, "launch_time": "2026-06-13T11:00:00Z"},
+    )
+    assert r.status_code == 201, r.text
+    body: dict[str, Any] = r.json()
+    return plan_id, body
+
+
+def test_assessment_uses_the_day_wind_and_keeps_what_reruns_it(
+    app_client: TestClient, small_plan: dict[str, Any]
+) -> None:
+    plan_id, assessment = _assessed_plan(app_client, small_plan)
+    assert assessment["plan_id"] == plan_id
+    assert assessment["model_version"] == MODEL_VERSION
+    assert assessment["seed"] == small_plan["simulation"]["seed"]
+    assert assessment["wind_source"] == "test F214 of the day"
+    assert assessment["valid_from"] == "2026-06-13T06:00:00Z"
+    assert assessment["launch_time"] == "2026-06-13T11:00:00Z"
+    assert assessment["model_status"] == assessment["answer"]["decision"]["status"]
+
+    row = _store(app_client).get_assessment(assessment["id"])
+    assert row is not None
+    assert row.input["wind"]["levels"][0]["direction_deg"] == 270  # the day's, not the plan's
+    assert row.input["flight"]["launch_time"] == "2026-06-13T11:00:00Z"
+    # The stored answer is the answer of the same plan through POST /api/v1/assess.
+    direct = app_client.post("/api/v1/assess", json=row.input)
+    assert direct.status_code == 200
+    assert canonical_json(direct.json()) == row.answer_json
+    # The saved plan (stage 1) is unchanged.
+    saved = app_client.get(f"/api/v1/plans/{plan_id}").json()["plan"]
+    assert saved["wind"]["levels"][0]["direction_deg"] == 50
+
+
+def test_rerun_with_the_seed_gives_the_same_bytes(
+    app_client: TestClient, small_plan: dict[str, Any]
+) -> None:
+    _plan_id, assessment = _assessed_plan(app_client, small_plan)
+    r = app_client.get(f"/api/v1/assessments/{assessment['id']}/rerun")
+    assert r.status_code == 200 and r.json()["identical"] is True
+
+
+def test_a_changed_seed_would_be_noticed(
+    app_client: TestClient, small_plan: dict[str, Any]
+) -> None:
+    """The re-run check can fail: the same input with another seed is not identical."""
+    _plan_id, assessment = _assessed_plan(app_client, small_plan)
+    row = _store(app_client).get_assessment(assessment["id"])
+    assert row is not None
+    other = json.loads(json.dumps(row.input))
+    other["simulation"]["seed"] += 1
+    assert canonical_json(service.run_input(Plan.model_validate(other))) != row.answer_json
+
+
+def test_export_reimported_reruns_to_byte_identical_answers(
+    app_client: TestClient,
+    small_plan: dict[str, Any],
+    make_settings: Callable[..., Settings],
+    tmp_path: Path,
+) -> None:
+    plan_id, first = _assessed_plan(app_client, small_plan)
+    app_client.post(f"/api/v1/plans/{plan_id}/assessments", json={"wind": DAY_WIND})
+    exported = app_client.get(f"/api/v1/plans/{plan_id}/export").content
+    originals = [a.answer_json for a in _store(app_client).list_assessments(plan_id)]
+
+    with TestClient(create_app(make_settings(db_path=tmp_path / "club.sqlite3"))) as club:
+        new_id = club.post("/api/v1/plans/import", content=exported, headers=JSON).json()["id"]
+        imported = _store(club).list_assessments(new_id)
+        assert [a.answer_json for a in imported] == originals
+        for row in imported:
+            identical, fresh = service.rerun(row)
+            assert identical and fresh == row.answer_json
+            assert club.get(f"/api/v1/assessments/{row.id}/rerun").json()["identical"] is True
+
+
+def test_zones_of_the_latest_and_of_each_assessment(
+    app_client: TestClient, small_plan: dict[str, Any]
+) -> None:
+    small_plan["site"].update(lat=51.45, lon=-2.58)  # KML places by longitude and latitude
+    plan_id, first = _assessed_plan(app_client, small_plan)
+    r = app_client.get(f"/api/v1/plans/{plan_id}/zones.geojson")
+    assert r.status_code == 200 and r.headers["content-type"].startswith("application/geo+json")
+    geo = r.json()
+    assert geo["type"] == "FeatureCollection" and geo["features"]
+    kml = app_client.get(f"/api/v1/assessments/{first['id']}/zones.kml")
+    assert kml.status_code == 200 and "<kml" in kml.text
+    assert app_client.get(f"/api/v1/assessments/{first['id']}/zones.geojson").json() == geo
+
+
+def test_a_bad_day_wind_is_a_422_and_stores_nothing(
+    app_client: TestClient, small_plan: dict[str, Any]
+) -> None:
+    plan_id = app_client.post("/api/v1/plans", json=small_plan).json()["id"]
+    bad = {**DAY_WIND, "speed_unit": "furlongs"}
+    r = app_client.post(f"/api/v1/plans/{plan_id}/assessments", json={"wind": bad})
+    assert r.status_code == 422
+    assert "wind.speed_unit" in [e["field"] for e in r.json()["errors"]]
+    too_many = app_client.post(
+        f"/api/v1/plans/{plan_id}/assessments", json={"wind": DAY_WIND, "samples": 5}
+    )
+    assert too_many.status_code == 422
+    assert _store(app_client).counts()["assessments"] == 0

@@ -1,0 +1,163 @@
+"""Export a plan with its record; import it elsewhere whole, or refuse it whole (422)."""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from collections.abc import Callable
+from typing import Any
+
+import pytest
+from fastapi.testclient import TestClient
+
+from app.config import Settings
+from app.main import create_app
+from app.store import Store, canonical_json
+from tests.store.conftest import fake_assessment
+
+JSON = {"content-type": "application/json"}
+
+
+def _store(client: TestClient) -> Store:
+    store: Store = client.app.state.store  # type: ignore[attr-defined]
+    return store
+
+
+def _plan_with_record(client: TestClient, plan: dict[str, Any]) -> str:
+    plan_id: str = client.post("/api/v1/plans?name=Club+flight", json=plan).json()["id"]
+    store = _store(client)
+    first = fake_assessment(store, plan_id, 0, points=5)
+    second = fake_assessment(store, plan_id, 1, points=5)
+    go = store.add_decision(first.id, "go", "A. Officer", "RSO", "fine")
+    store.add_decision(second.id, "no_go", "B. Deputy", "deputy RSO", "gusts", go.id)
+    return plan_id
+
+
+def _rechecksum(doc: dict[str, Any]) -> bytes:
+    """A document edited on purpose but with a valid checksum (to reach deeper checks)."""
+    content = {k: v for k, v in doc.items() if k != "checksum"}
+    doc["checksum"] = hashlib.sha256(canonical_json(content).encode()).hexdigest()
+    return json.dumps(doc).encode()
+
+
+def _import(client: TestClient, raw: bytes) -> Any:
+    return client.post("/api/v1/plans/import", content=raw, headers=JSON)
+
+
+def test_export_then_import_on_another_machine_loses_nothing(
+    app_client: TestClient,
+    small_plan: dict[str, Any],
+    make_settings: Callable[..., Settings],
+    tmp_path: Any,
+) -> None:
+    plan_id = _plan_with_record(app_client, small_plan)
+    exported = app_client.get(f"/api/v1/plans/{plan_id}/export")
+    assert exported.status_code == 200
+    assert "attachment" in exported.headers["content-disposition"]
+    doc = exported.json()
+    assert doc["format_version"] == 1 and len(doc["assessments"]) == 2
+
+    other = make_settings(db_path=tmp_path / "club-laptop.sqlite3")
+    with TestClient(create_app(other)) as club:
+        r = _import(club, exported.content)
+        assert r.status_code == 201, r.text
+        new = r.json()
+        assert new["id"] != plan_id and new["imported_from"] == plan_id
+        assert new["name"] == "Club flight" and new["plan"] == doc["plan"]["plan"]
+        again = club.get(f"/api/v1/plans/{new['id']}/export").json()
+
+    # Same content, new ids: compare with the ids mapped back.
+    ids = {new["id"]: plan_id}
+    for a_old, a_new in zip(doc["assessments"], again["assessments"], strict=True):
+        ids[a_new["id"]] = a_old["id"]
+        assert canonical_json(a_new["answer"]) == canonical_json(a_old["answer"])
+        assert a_new["input"] == a_old["input"] and a_new["created_at"] == a_old["created_at"]
+    for d_old, d_new in zip(doc["decisions"], again["decisions"], strict=True):
+        ids[d_new["id"]] = d_old["id"]
+    for d_old, d_new in zip(doc["decisions"], again["decisions"], strict=True):
+        assert ids[d_new["assessment_id"]] == d_old["assessment_id"]
+        assert (d_new["supersedes"] and ids[d_new["supersedes"]]) == d_old["supersedes"]
+        for key in ("status", "name", "role", "note", "recorded_at"):
+            assert d_new[key] == d_old[key]
+
+
+def test_importing_twice_gives_two_plans(
+    app_client: TestClient, small_plan: dict[str, Any]
+) -> None:
+    raw = app_client.get(f"/api/v1/plans/{_plan_with_record(app_client, small_plan)}/export")
+    first = _import(app_client, raw.content).json()["id"]
+    second = _import(app_client, raw.content).json()["id"]
+    assert first != second
+    assert _store(app_client).counts()["decisions"] == 6
+
+
+def _bad_documents(doc: dict[str, Any]) -> list[tuple[str, bytes, str]]:
+    raw = json.dumps(doc).encode()
+    cases: list[tuple[str, bytes, str]] = [
+        ("truncated", raw[: len(raw) // 2], "body"),
+        ("not UTF-8", b"\xff\xfe" + raw, "body"),
+        ("a list", b"[1, 2]", "body"),
+        ("another program's file", json.dumps({**doc, "format": "x"}).encode(), "format"),
+        ("a newer version", json.dumps({**doc, "format_version": 2}).encode(), "format_version"),
+    ]
+    edited = json.loads(raw)
+    edited["decisions"][0]["status"] = "no_go"
+    cases.append(("edited without its checksum", json.dumps(edited).encode(), "checksum"))
+    dangling = json.loads(raw)
+    dangling["decisions"][0]["assessment_id"] = "nowhere"
+    cases.append(("dangling reference", _rechecksum(dangling), "decisions.0.assessment_id"))
+    bad_plan = json.loads(raw)
+    bad_plan["plan"]["plan"]["rocket"]["dry_mass_kg"] = -1
+    cases.append(("invalid plan", _rechecksum(bad_plan), "plan.plan.rocket.dry_mass_kg"))
+    # A bad row late in the file: the earlier rows must not be written either.
+    late = json.loads(raw)
+    late["decisions"][-1]["supersedes"] = "not-earlier"
+    cases.append(("bad last decision", _rechecksum(late), "decisions.1.supersedes"))
+    return cases
+
+
+def test_a_damaged_or_foreign_file_is_refused_and_changes_nothing(
+    app_client: TestClient, small_plan: dict[str, Any]
+) -> None:
+    doc = app_client.get(f"/api/v1/plans/{_plan_with_record(app_client, small_plan)}/export")
+    before = _store(app_client).counts()
+    for label, raw, field in _bad_documents(doc.json()):
+        r = _import(app_client, raw)
+        assert r.status_code == 422, (label, r.text)
+        errors = r.json()["errors"]
+        assert field in [e["field"] for e in errors], (label, errors)
+        assert all(e["message"] for e in errors)
+        assert _store(app_client).counts() == before, label
+
+
+def test_import_wants_json(app_client: TestClient) -> None:
+    r = app_client.post(
+        "/api/v1/plans/import", content=b"{}", headers={"content-type": "text/plain"}
+    )
+    assert r.status_code in (415, 422)
+    assert r.json()["errors"]
+
+
+def test_the_import_is_one_transaction(
+    app_client: TestClient, small_plan: dict[str, Any], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """A failure while writing the last decision leaves no plan and no assessment."""
+    raw = app_client.get(f"/api/v1/plans/{_plan_with_record(app_client, small_plan)}/export")
+    store = _store(app_client)
+    before = store.counts()
+    calls = {"n": 0}
+    real = Store._insert_decision
+
+    def fail_on_second(conn: Any, row: Any) -> None:
+        calls["n"] += 1
+        if calls["n"] == 2:
+            raise RuntimeError("disk full (simulated)")
+        real(conn, row)
+
+    monkeypatch.setattr(Store, "_insert_decision", staticmethod(fail_on_second))
+    from app.services.plans import parse_export
+
+    with pytest.raises(RuntimeError, match="disk full"):
+        store.import_plan(parse_export(raw.content))
+    assert calls["n"] == 2
+    assert store.counts() == before
