@@ -213,6 +213,7 @@ def _page(
         "form": form,
         "errors": [e.as_dict() for e in errors or []],
         "error_fields": {e.field for e in errors or []},
+        "error_roots": {e.field.split(".")[0] for e in errors or []},
         "active": "wind",
         "status_words": STATUS_WORDS,
     }

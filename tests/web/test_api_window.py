@@ -1,0 +1,138 @@
+"""POST /api/v1/window and the /window page through the real app (forecast mocked)."""
+
+from __future__ import annotations
+
+import json
+import re
+from typing import Any
+
+import httpx
+import pytest
+from fastapi.testclient import TestClient
+
+from app.examples import example_plan
+from tests.services import openmeteo_mock
+
+GRANTED = [[-2.66, 51.40], [-2.46, 51.40], [-2.46, 51.52], [-2.66, 51.52], [-2.66, 51.40]]
+
+
+@pytest.fixture
+def site_plan() -> dict[str, Any]:
+    data = example_plan()
+    data["site"].update({"lat": 51.45, "lon": -2.58, "elevation_m": 229.0})
+    data["features"] = {
+        "type": "FeatureCollection",
+        "features": [
+            {
+                "type": "Feature",
+                "properties": {"kind": "parcel", "permission": "granted", "name": "Home farm"},
+                "geometry": {"type": "Polygon", "coordinates": [GRANTED]},
+            }
+        ],
+    }
+    return data
+
+
+@pytest.fixture
+def mocked(client: TestClient) -> TestClient:
+    client.app.state.forecast_transport = openmeteo_mock.transport()  # type: ignore[attr-defined]
+    return client
+
+
+def test_window_for_a_date(mocked: TestClient, site_plan: dict[str, Any]) -> None:
+    response = mocked.post("/api/v1/window", json={**site_plan, "date": "2026-06-13"})
+    assert response.status_code == 200, response.text
+    answer = response.json()
+    assert len(answer["hours"]) == 24
+    statuses = [h["status"] for h in answer["hours"]]
+    assert statuses[13:16] == ["no_go"] * 3 and statuses.count("go") == 21
+    assert answer["surface_wind_limit_mph"] == 20
+    assert len(answer["go_hours"]) == 21
+    hour = answer["hours"][0]
+    assert set(hour) >= {"time", "status", "surface_wind", "mean_landing", "green", "findings"}
+    assert hour["green"]["shape"] == "ellipse" and hour["mean_landing"]["range_m"] > 0
+
+
+def test_window_for_given_hours_matches_the_date_path(
+    mocked: TestClient, site_plan: dict[str, Any]
+) -> None:
+    hours = mocked.post(
+        "/api/v1/wind/forecast",
+        json={
+            "lat": 51.45,
+            "lon": -2.58,
+            "date": "2026-06-13",
+            "top_m_amsl": 8000,
+            "elevation_m": 229.0,
+        },
+    ).json()["hours"]
+    chosen = hours[10:16]
+    by_hours = mocked.post("/api/v1/window", json={**site_plan, "hours": chosen}).json()
+    by_date = mocked.post("/api/v1/window", json={**site_plan, "date": "2026-06-13"}).json()
+    assert [h["time"] for h in by_hours["hours"]] == [h["time"] for h in chosen]
+    for mine, theirs in zip(by_hours["hours"], by_date["hours"][10:16], strict=True):
+        assert mine["status"] == theirs["status"]
+        assert mine["mean_landing"] == theirs["mean_landing"]
+
+
+@pytest.mark.parametrize(
+    ("extra", "field", "expected"),
+    [
+        ({}, "hours", "give hours"),
+        ({"date": "2026-06-13", "hours": []}, "hours", ""),
+        ({"date": "2031-01-01"}, "date", "out of allowed range"),
+        ({"date": "13/06/2026"}, "date", ""),
+        (
+            {"hours": [{"time": "2026-06-13T12:00:00Z", "wind": {"levels": []}}]},
+            "hours.0.wind.levels",
+            "",
+        ),
+    ],
+)
+def test_bad_window_requests(
+    mocked: TestClient, site_plan: dict[str, Any], extra: dict[str, Any], field: str, expected: str
+) -> None:
+    response = mocked.post("/api/v1/window", json={**site_plan, **extra})
+    assert response.status_code == 422, response.text
+    [error] = response.json()["errors"]
+    assert error["field"] == field and expected in error["message"]
+
+
+def test_no_coordinates_for_a_forecast(mocked: TestClient, plan: dict[str, Any]) -> None:
+    response = mocked.post("/api/v1/window", json={**plan, "date": "2026-06-13"})
+    assert response.status_code == 422
+    assert response.json()["errors"][0]["field"] == "site.lat"
+
+
+def test_offline_forecast_is_503(client: TestClient, site_plan: dict[str, Any]) -> None:
+    def offline(request: httpx.Request) -> httpx.Response:
+        raise httpx.ConnectError("[Errno 101] Network is unreachable")
+
+    client.app.state.forecast_transport = httpx.MockTransport(offline)  # type: ignore[attr-defined]
+    response = client.post("/api/v1/window", json={**site_plan, "date": "2026-06-13"})
+    assert response.status_code == 503
+    assert "manual paths" in response.json()["errors"][0]["message"]
+
+
+def test_window_page(mocked: TestClient, site_plan: dict[str, Any]) -> None:
+    page = mocked.get("/window")
+    token = re.search(r'name="csrf_token" value="([^"]+)"', page.text)
+    assert token
+    form = {
+        "csrf_token": token.group(1),
+        "plan": json.dumps(site_plan),
+        "source": "forecast",
+        "date": "2026-06-13",
+    }
+    result = mocked.post("/window", data=form)
+    assert result.status_code == 200, result.text
+    rows = re.findall(r'<tr class="status-(\w+)">', result.text)
+    assert len(rows) == 24 and rows[13:16] == ["no_go"] * 3
+    figures = json.loads(
+        re.search(r'id="figures-data">(.*?)</script>', result.text, re.S).group(1)  # type: ignore[union-attr]
+    )
+    timeline = figures["timeline"]["data"]
+    assert timeline[1]["y"] == [20.0] * 24  # the limit line
+    assert len(figures["window_zones"]["data"]) == 24 + 2  # 24 green outlines, path, site
+    bad = mocked.post("/window", data={**form, "date": ""})
+    assert bad.status_code == 422 and "give the day of the launch" in bad.text
