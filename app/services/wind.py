@@ -8,6 +8,7 @@ and where it was not found.
 
 from __future__ import annotations
 
+import re
 from collections.abc import Callable
 from datetime import date
 from typing import Literal
@@ -64,12 +65,32 @@ def parse(
     try:
         return parsers[format]()
     except PlanError as exc:
-        raise PlanError(_with_format(exc.errors, format)) from exc
+        raise PlanError(_with_format(exc.errors, format, detect(text))) from exc
 
 
-def _with_format(errors: list[FieldError], format: str) -> list[FieldError]:
-    """Say which format the text was read as, so a wrong choice is easy to spot."""
+def detect(text: str) -> str | None:
+    """The format the text looks like (a hint for errors), or None."""
+    head = text[:20_000]
+    lines = (line for line in head.splitlines() if line.strip())
+    first = next((line for line in lines if not line.lstrip().startswith("#")), "")
+    if "geopotential height" in first.lower() and "wind speed" in first.lower():
+        return "wyoming_csv"
+    if re.search(r"\bHGHT\b.*\bSKNT\b", head):
+        return "wyoming"
+    if re.search(r"^\s*FT\s+\d{4}", head, re.MULTILINE):
+        return "fb"
+    if re.match(r"^\s*(alt|altitude|height)", first, re.IGNORECASE) and re.search(r"[,;\t]", first):
+        return "csv"
+    if re.search(r"^\s*\d{1,2}\s*[|,;\t ]\s*(\d{1,3}|VRB)\s*[|,;\t /]", head, re.MULTILINE):
+        return "f214"
+    return None
+
+
+def _with_format(errors: list[FieldError], format: str, looks_like: str | None) -> list[FieldError]:
+    """Say which format the text was read as, and what it looks like when that differs."""
+    hint = f"read as {FORMATS[format]}"
+    if looks_like is not None and looks_like != format:
+        hint += f"; the text looks like {FORMATS[looks_like]}: choose format '{looks_like}'"
     return [
-        FieldError(e.field, f"{e.message} (read as {FORMATS[format]})") if e.field == "text" else e
-        for e in errors
+        FieldError(e.field, f"{e.message} ({hint})") if e.field == "text" else e for e in errors
     ]

@@ -153,7 +153,10 @@ def test_bad_input_is_a_422_saying_what_was_expected(
 def test_wrong_format_names_the_format_read(client: TestClient) -> None:
     body = {"format": "wyoming_csv", "text": _text("wyoming_larkhill_2026061312.html")}
     [error] = _errors(client.post("/api/v1/wind/parse", json=body))
-    assert "(read as University of Wyoming sounding, TEXT:CSV)" in error["message"]
+    assert error["message"].endswith(
+        "(read as University of Wyoming sounding, TEXT:CSV; the text looks like University of "
+        "Wyoming sounding, TEXT:LIST page: choose format 'wyoming')"
+    )
 
 
 def test_upload_a_file(client: TestClient) -> None:
