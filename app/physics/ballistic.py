@@ -1,0 +1,251 @@
+"""Ballistic range of a rocket whose recovery fails, and the RSO's limits (MODEL.md section 8).
+
+From the 2004 paper (section 3.2 and figure 3):
+
+- eq. 1, r = 2 V t sin(theta): theta the launch angle from vertical, V the burnout speed and
+  t the time to apogee of the user's own simulation of the vertical flight (good for small
+  angles);
+- from the apogee h alone and no drag, V = sqrt(2 g h) and the inclined flight's time to
+  apogee t = V cos(theta) / g, so r = 2 h sin(2 theta) exactly;
+- Tartaglia's rule: the largest drag-free range, at 45 degrees, is 2 h;
+- weathercocking: a rocket leaving the rail at v_rail in a surface wind w turns into the
+  wind by theta = atan(w / v_rail);
+- the inverse questions of figure 3: the largest launch angle whose expected range stays
+  within a distance D, and the surface wind that gives it, w_max = v_rail tan(theta_max).
+
+And the safety-code figures an RSO checks beside them: NAR's high-power site size, FAA 14
+CFR 101.25(g) and the 20 mph wind and 20 degree launcher limits. Every function takes SI
+numbers (m, s, m/s, degrees) and is vectorised where that makes sense.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
+
+from app.physics.errors import ModelInputError
+
+FloatArray = npt.NDArray[np.float64]
+
+G0_MS2 = 9.80665
+FT = 0.3048
+MPH = 0.44704
+MIN_CODE_DISTANCE_M = 1_500 * FT  # 457.2 m
+MAX_SURFACE_WIND_MS = 20 * MPH  # 8.9408 m/s
+MAX_LAUNCHER_ANGLE_DEG = 20.0
+
+
+def _angles(angle_deg: npt.ArrayLike) -> FloatArray:
+    theta = np.asarray(angle_deg, dtype=np.float64)
+    if not np.all(np.isfinite(theta)) or np.any(theta < 0) or np.any(theta > 90):
+        raise ModelInputError("angle_deg", "launch angles must be between 0 and 90 degrees")
+    return theta
+
+
+def _positive(value: float, name: str) -> None:
+    if not np.isfinite(value) or value <= 0:
+        raise ModelInputError(name, f"must be a finite number > 0, got {value!r}")
+
+
+def paper_range_m(
+    angle_deg: npt.ArrayLike, burnout_velocity_ms: float, time_to_apogee_s: float
+) -> FloatArray:
+    """The 2004 paper's eq. 1: r = 2 V t sin(theta) (theta from vertical)."""
+    theta = _angles(angle_deg)
+    _positive(burnout_velocity_ms, "burnout_velocity_ms")
+    _positive(time_to_apogee_s, "time_to_apogee_s")
+    result: FloatArray = 2.0 * burnout_velocity_ms * time_to_apogee_s * np.sin(np.radians(theta))
+    return result
+
+
+def paper_range_from_apogee_m(angle_deg: npt.ArrayLike, apogee_m: float) -> FloatArray:
+    """Eq. 1 with the drag-free V = sqrt(2 g h) and t = V cos(theta) / g: r = 2 h sin(2 theta).
+
+    g cancels, so the answer depends on the apogee alone.
+    """
+    theta = _angles(angle_deg)
+    _positive(apogee_m, "apogee_m")
+    result: FloatArray = 2.0 * apogee_m * np.sin(2.0 * np.radians(theta))
+    return result
+
+
+def tartaglia_max_range_m(apogee_m: float) -> float:
+    """Tartaglia's rule: the largest drag-free range (at 45 degrees) is twice the apogee."""
+    _positive(apogee_m, "apogee_m")
+    return 2.0 * apogee_m
+
+
+def weathercock_angle_deg(surface_wind_ms: float, rail_exit_speed_ms: float) -> float:
+    """Launch angle from weathercocking (first estimate): theta = atan(w / v_rail)."""
+    if not np.isfinite(surface_wind_ms) or surface_wind_ms < 0:
+        raise ModelInputError("surface_wind_ms", "must be a finite number >= 0")
+    _positive(rail_exit_speed_ms, "rail_exit_speed_ms")
+    return float(np.degrees(np.arctan2(surface_wind_ms, rail_exit_speed_ms)))
+
+
+def wind_for_angle_ms(angle_deg: float, rail_exit_speed_ms: float) -> float:
+    """The surface wind that tilts the rocket by ``angle_deg``: w = v_rail tan(theta).
+
+    The inverse of :func:`weathercock_angle_deg`; infinite at 90 degrees.
+    """
+    theta = float(_angles(angle_deg))
+    _positive(rail_exit_speed_ms, "rail_exit_speed_ms")
+    if theta >= 90.0:
+        return float("inf")
+    return float(rail_exit_speed_ms * np.tan(np.radians(theta)))
+
+
+@dataclass(frozen=True)
+class AngleLimit:
+    """The largest launch angle whose range stays within a distance.
+
+    ``angle_deg`` is the largest theta such that every angle from 0 to theta has a range
+    within the distance. ``bounded`` is False when no angle considered reaches the distance
+    (``angle_deg`` is then the largest angle considered: the limit is at least that);
+    ``feasible`` is False when even a vertical launch lands beyond it (``angle_deg`` 0).
+    """
+
+    angle_deg: float
+    bounded: bool
+    feasible: bool
+
+
+def max_angle_paper(
+    distance_m: float,
+    *,
+    apogee_m: float | None = None,
+    burnout_velocity_ms: float | None = None,
+    time_to_apogee_s: float | None = None,
+) -> AngleLimit:
+    """Invert the paper's estimate: the largest theta with r(theta) <= D.
+
+    With V and t: 2 V t sin(theta) = D, theta = asin(D / (2 V t)). From the apogee alone:
+    2 h sin(2 theta) = D, theta = asin(D / (2 h)) / 2 (below 45 degrees, the first angle at
+    which the range reaches D). When D is beyond the largest range every angle is within.
+    """
+    _positive(distance_m, "distance_m")
+    if burnout_velocity_ms is not None and time_to_apogee_s is not None:
+        _positive(burnout_velocity_ms, "burnout_velocity_ms")
+        _positive(time_to_apogee_s, "time_to_apogee_s")
+        ratio = distance_m / (2.0 * burnout_velocity_ms * time_to_apogee_s)
+        if ratio >= 1.0:
+            return AngleLimit(90.0, bounded=False, feasible=True)
+        return AngleLimit(float(np.degrees(np.arcsin(ratio))), bounded=True, feasible=True)
+    if apogee_m is None:
+        raise ModelInputError("apogee_m", "give the apogee, or the burnout speed and time")
+    _positive(apogee_m, "apogee_m")
+    ratio = distance_m / (2.0 * apogee_m)
+    if ratio >= 1.0:
+        return AngleLimit(90.0, bounded=False, feasible=True)
+    return AngleLimit(float(0.5 * np.degrees(np.arcsin(ratio))), bounded=True, feasible=True)
+
+
+def max_angle_from_curve(
+    angle_deg: npt.ArrayLike, range_m: npt.ArrayLike, distance_m: float
+) -> AngleLimit:
+    """The largest angle of a range-vs-angle curve before the range first exceeds D.
+
+    The curve is taken as linear between its points (sorted by angle), so the answer is as
+    fine as the curve; a service refines it by flying more angles in the bracket.
+    """
+    _positive(distance_m, "distance_m")
+    theta = _angles(angle_deg)
+    r = np.asarray(range_m, dtype=np.float64)
+    if theta.shape != r.shape or theta.ndim != 1 or theta.size == 0:
+        raise ModelInputError("range_m", "needs one range per angle")
+    order = np.argsort(theta)
+    theta, r = theta[order], r[order]
+    beyond = r > distance_m
+    if not np.any(beyond):
+        return AngleLimit(float(theta[-1]), bounded=False, feasible=True)
+    first = int(np.argmax(beyond))
+    if first == 0:
+        return AngleLimit(float(theta[0]), bounded=True, feasible=theta[0] > 0)
+    t0, t1, r0, r1 = theta[first - 1], theta[first], r[first - 1], r[first]
+    angle = t0 + (distance_m - r0) / (r1 - r0) * (t1 - t0)
+    return AngleLimit(float(angle), bounded=True, feasible=True)
+
+
+@dataclass(frozen=True)
+class SafetyCheck:
+    """One safety-code figure: the limit, the value compared with it and met / not met.
+
+    ``met`` is None when the value to compare is missing ("not checked", never "met").
+    ``required`` and ``value`` are in ``unit``; for a minimum distance (``unit`` "m") the
+    value must be at least the required one, for a limit (wind, angle) at most.
+    """
+
+    code: str
+    rule: str
+    unit: str
+    required: float
+    value: float | None
+    met: bool | None
+    message: str
+
+    @property
+    def required_m(self) -> float | None:
+        return self.required if self.unit == "m" else None
+
+
+def nar_site_size(expected_apogee_m: float, min_dimension_m: float | None) -> SafetyCheck:
+    """NAR high power: the smallest site dimension >= max(1,500 ft, apogee / 2)."""
+    _positive(expected_apogee_m, "expected_apogee_m")
+    required = max(MIN_CODE_DISTANCE_M, 0.5 * expected_apogee_m)
+    rule = "smallest site dimension >= the greater of 1,500 ft or half the expected apogee"
+    if min_dimension_m is None:
+        message = f"not checked: needs {required:.0f} m; give site.min_dimension_m"
+        return SafetyCheck("NAR_HPR_SITE", rule, "m", required, None, None, message)
+    met = bool(min_dimension_m >= required)
+    verdict = "met" if met else "NOT met"
+    message = f"{verdict}: site {min_dimension_m:.0f} m, needs {required:.0f} m"
+    return SafetyCheck("NAR_HPR_SITE", rule, "m", required, min_dimension_m, met, message)
+
+
+def faa_101_25g(max_altitude_m: float, nearest_dwelling_m: float | None) -> SafetyCheck:
+    """FAA 14 CFR 101.25(g): at least max(altitude / 4, 1,500 ft) from people and property
+    not involved (compared with the distance to the nearest dwelling)."""
+    _positive(max_altitude_m, "max_altitude_m")
+    required = max(MIN_CODE_DISTANCE_M, 0.25 * max_altitude_m)
+    rule = (
+        "at least the greater of a quarter of the maximum expected altitude or 1,500 ft "
+        "from any person or property not involved"
+    )
+    if nearest_dwelling_m is None:
+        message = f"not checked: needs {required:.0f} m; give site.distance_to_nearest_dwelling_m"
+        return SafetyCheck("FAA_101_25_G", rule, "m", required, None, None, message)
+    met = bool(nearest_dwelling_m >= required)
+    verdict = "met" if met else "NOT met"
+    message = f"{verdict}: nearest dwelling {nearest_dwelling_m:.0f} m, needs {required:.0f} m"
+    return SafetyCheck("FAA_101_25_G", rule, "m", required, nearest_dwelling_m, met, message)
+
+
+def surface_wind_limit(surface_wind_ms: float | None) -> SafetyCheck:
+    """NAR / Tripoli / UKRA: no launch in a surface wind above 20 mph (8.94 m/s)."""
+    rule = "surface wind at most 20 mph (NAR, Tripoli, UKRA)"
+    required = MAX_SURFACE_WIND_MS
+    if surface_wind_ms is None:
+        message = "not checked: give flight.surface_wind_ms"
+        return SafetyCheck("WIND_20_MPH", rule, "m/s", required, None, None, message)
+    met = bool(surface_wind_ms <= required)
+    verdict = "met" if met else "NOT met"
+    message = (
+        f"{verdict}: surface wind {surface_wind_ms:.1f} m/s "
+        f"({surface_wind_ms / MPH:.1f} mph), limit {required:.2f} m/s (20 mph)"
+    )
+    return SafetyCheck("WIND_20_MPH", rule, "m/s", required, surface_wind_ms, met, message)
+
+
+def launcher_angle_limit(launch_angle_deg: float | None) -> SafetyCheck:
+    """NAR: the launcher within 20 degrees of vertical."""
+    rule = "launcher within 20 degrees of vertical (NAR)"
+    required = MAX_LAUNCHER_ANGLE_DEG
+    if launch_angle_deg is None:
+        message = "not checked: give flight.launch_angle_deg"
+        return SafetyCheck("LAUNCHER_20_DEG", rule, "deg", required, None, None, message)
+    met = bool(launch_angle_deg <= required)
+    verdict = "met" if met else "NOT met"
+    message = f"{verdict}: launcher {launch_angle_deg:g} deg from vertical, limit 20 deg"
+    return SafetyCheck("LAUNCHER_20_DEG", rule, "deg", required, launch_angle_deg, met, message)
