@@ -72,6 +72,14 @@ def _is_number(value: Any) -> bool:
     return isinstance(value, int | float) and not isinstance(value, bool)
 
 
+def _finite(value: float | int) -> bool:
+    # JSON integers have no size limit: one too large for a float is not a coordinate.
+    try:
+        return math.isfinite(float(value))
+    except OverflowError:
+        return False
+
+
 def _frame(data: dict[str, Any], problems: _Problems) -> str:
     if "crs" in data:
         problems.add(
@@ -91,7 +99,7 @@ def _check_position(pos: Any, frame: str) -> str | None:
         return f"{_short(pos)} is not a position [x, y] or [x, y, z]"
     if not all(_is_number(v) for v in pos):
         return f"{_short(pos)}: positions are numbers"
-    if not all(math.isfinite(v) for v in pos):
+    if not all(_finite(v) for v in pos):
         return f"{_short(pos)}: positions must be finite numbers"
     x, y = float(pos[0]), float(pos[1])
     if frame == "lonlat":

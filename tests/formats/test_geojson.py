@@ -11,6 +11,8 @@ import jsonschema
 import numpy as np
 import pytest
 import shapely
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from pyproj import Geod
 from shapely.geometry import Point, shape
 
@@ -223,3 +225,61 @@ def test_fixture_is_untouched_by_parsing() -> None:
     before = copy.deepcopy(data)
     parse_features(data, SITE)
     assert data == before
+
+
+_JSON = st.recursive(
+    st.none()
+    | st.booleans()
+    | st.integers(-(10**400), 10**400)
+    | st.floats()
+    | st.text(max_size=5),
+    lambda children: (
+        st.lists(children, max_size=5)
+        | st.dictionaries(
+            st.sampled_from(["type", "coordinates", "kind", "name"]), children, max_size=4
+        )
+    ),
+    max_leaves=30,
+)
+_GEOMETRY = st.fixed_dictionaries(
+    {
+        "type": st.sampled_from(["Point", "LineString", "Polygon", "MultiPolygon", "Nope"]),
+        "coordinates": _JSON,
+    }
+)
+_FEATURE = st.fixed_dictionaries(
+    {
+        "type": st.just("Feature"),
+        "geometry": _GEOMETRY | _JSON,
+        "properties": st.fixed_dictionaries(
+            {
+                "kind": st.sampled_from(["dwelling", "road", "parcel", "inaccessible", "x"]),
+                "name": _JSON,
+                "class": st.sampled_from(["major", "minor"]),
+                "permission": st.sampled_from(["granted", "refused", "unknown"]),
+                "closed": _JSON,
+                "owner": _JSON,
+            }
+        )
+        | _JSON,
+    }
+)
+
+
+@settings(max_examples=150, deadline=None)
+@given(features=st.lists(_FEATURE, max_size=4), frame=st.sampled_from(["lonlat", "local_m", 7]))
+def test_any_input_is_read_or_refused_by_name(features: list[Any], frame: Any) -> None:
+    # Hostile input: either parsed, or a PlanError naming the features; never another error.
+    data = {"type": "FeatureCollection", "frame": frame, "features": features}
+    try:
+        parsed = parse_features(data, SITE)
+    except PlanError as exc:
+        assert exc.errors and all(e.field.startswith("features") for e in exc.errors)
+    else:
+        assert len(parsed) == len(features)
+
+
+def test_huge_integer_coordinate_is_refused() -> None:
+    data = _collection()
+    data["features"][0]["geometry"]["coordinates"] = [10**400, 0]
+    assert "finite" in _errors(data)[0][1]
