@@ -325,7 +325,18 @@ def parse_features(data: Any, projection: SiteProjection | None) -> list[SiteFea
             geometry = projection.geometry_to_local(shapely.force_2d(geometry))
         else:
             geometry = shapely.force_2d(geometry)
+        distance_m = float(shapely.Point(0.0, 0.0).distance(geometry))
+        if distance_m > LOCAL_LIMIT_M:
+            # Most often [lat, lon] given for [lon, lat]: such a feature would check nothing.
+            problems.add(
+                f"features.{index}.geometry.coordinates",
+                f"feature {attrs['name']!r}: is {distance_m / 1000:,.0f} km from the launch "
+                "site (more than 1,000 km): are longitude and latitude swapped? RFC 7946 "
+                "order is [lon, lat]",
+            )
         out.append(SiteFeature(index=index, kind=kind, geometry=geometry, **attrs))
+    if problems.errors:
+        raise PlanError(problems.errors)
     return out
 
 

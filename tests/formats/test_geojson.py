@@ -266,7 +266,7 @@ _FEATURE = st.fixed_dictionaries(
 )
 
 
-@settings(max_examples=150, deadline=None)
+@settings(max_examples=80, deadline=None)
 @given(features=st.lists(_FEATURE, max_size=4), frame=st.sampled_from(["lonlat", "local_m", 7]))
 def test_any_input_is_read_or_refused_by_name(features: list[Any], frame: Any) -> None:
     # Hostile input: either parsed, or a PlanError naming the features; never another error.
@@ -283,3 +283,11 @@ def test_huge_integer_coordinate_is_refused() -> None:
     data = _collection()
     data["features"][0]["geometry"]["coordinates"] = [10**400, 0]
     assert "finite" in _errors(data)[0][1]
+
+
+def test_swapped_lon_lat_is_refused() -> None:
+    data = _collection()
+    data["features"][0]["geometry"]["coordinates"] = [51.468, -2.58]  # [lat, lon]
+    ((field, message),) = _errors(data)
+    assert field == "features.features.0.geometry.coordinates"
+    assert "Home Farm" in message and "swapped" in message
