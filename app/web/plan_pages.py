@@ -114,10 +114,27 @@ def _zones_table(answer: dict[str, Any]) -> list[dict[str, str]]:
         zone = zones.get(colour)
         if not isinstance(zone, dict):
             continue
-        size = _number(zone.get("radius_m"), "m radius") or _number(
-            zone.get("semi_major_m"), "m semi-major"
+        ellipse = zone.get("ellipse") if isinstance(zone.get("ellipse"), dict) else None
+        if ellipse is not None:
+            size = (
+                f"ellipse {_number(ellipse.get('semi_major_m'), 'm')} x "
+                f"{_number(ellipse.get('semi_minor_m'), 'm')} (semi-axes), major axis "
+                f"{_number(ellipse.get('major_axis_bearing_deg'), 'deg')}, centre "
+                f"{_number(ellipse.get('center_east_m'), 'm')} E "
+                f"{_number(ellipse.get('center_north_m'), 'm')} N"
+            )
+        else:
+            size = _number(zone.get("radius_m"), "m radius") or "see the zones file"
+        inside = zone.get("fraction_of_landings_inside")
+        rows.append(
+            {
+                "zone": colour,
+                "size": size,
+                "meaning": str(zone.get("meaning") or ""),
+                "inside": (_number(100 * inside, "%", 1) if isinstance(inside, float) else None)
+                or "",
+            }
         )
-        rows.append({"zone": colour, "size": size or "see the zones file"})
     return rows
 
 

@@ -161,3 +161,20 @@ def test_the_import_is_one_transaction(
         store.import_plan(parse_export(raw.content))
     assert calls["n"] == 2
     assert store.counts() == before
+
+
+def test_an_uploaded_motor_travels_with_the_export(
+    app_client: TestClient,
+    small_plan: dict[str, Any],
+    make_settings: Callable[..., Settings],
+    tmp_path: Any,
+) -> None:
+    eng = "; test motor\nK400 54 400 0 1.2 2.5 TEST\n0.1 500\n2.0 400\n3.0 0\n"
+    motor_id = _store(app_client).add_motor("K400", eng)
+    small_plan["motor"] = {"motor_id": motor_id, "designation": "K400"}
+    plan_id = app_client.post("/api/v1/plans", json=small_plan).json()["id"]
+    exported = app_client.get(f"/api/v1/plans/{plan_id}/export")
+    assert [m["id"] for m in exported.json()["motors"]] == [motor_id]
+    with TestClient(create_app(make_settings(db_path=tmp_path / "club.sqlite3"))) as club:
+        assert _import(club, exported.content).status_code == 201
+        assert _store(club).get_motor(motor_id) == eng
