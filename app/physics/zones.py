@@ -173,4 +173,9 @@ def build_zones(
     green = None
     if green_ellipse is not None:
         green = green_zone(green_ellipse, green_margin_m, green_margin_percent, green_probability)
+        if green.polygon.area <= 0.0:
+            warnings.append(
+                "the green zone has no area: the drift's landing points have no spread (too "
+                "few samples?); give more samples or a green margin before relying on it"
+            )
     return ZoneSet(green=green, blue=blue, amber=amber, red=red, warnings=tuple(warnings))

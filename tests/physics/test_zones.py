@@ -114,3 +114,15 @@ def test_blue_outside_amber_warns() -> None:
     assert len(bad.warnings) == 1 and "blue" in bad.warnings[0] and "amber" in bad.warnings[0]
     assert bad.green is None
     assert bad.red.radius_m == 6000
+
+
+def test_green_without_spread_warns() -> None:
+    point = Ellipse(100.0, 200.0, 0.0, 0.0, 0.0)
+    zones = build_zones(point, expected_range_m=1, half_max_range_m=2, max_range_m=4)
+    assert any("no area" in w for w in zones.warnings)
+    grown = build_zones(
+        point, expected_range_m=1, half_max_range_m=2, max_range_m=4, green_margin_m=50.0
+    )
+    assert grown.warnings == ()
+    assert grown.green is not None
+    assert grown.green.polygon.area == pytest.approx(math.pi * 50**2, rel=1e-3)
