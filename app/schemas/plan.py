@@ -94,7 +94,8 @@ class Rocket(StrictModel):
     drag_coefficient: float = Field(
         default=0.5, ge=0, le=10, description="body Cd on the body cross-section (ballistic)"
     )
-    drag_curve: list[tuple[float, float]] | None = Field(
+    # A pair is a JSON array: strict mode refuses an array for a tuple, so a list of two.
+    drag_curve: list[Annotated[list[float], Field(min_length=2, max_length=2)]] | None = Field(
         default=None, min_length=1, description="[[mach, cd], ...] for the ballistic model"
     )
 

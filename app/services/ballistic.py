@@ -1,0 +1,578 @@
+"""Plan -> ballistic answer (MODEL.md section 8): the paper's estimate or the numeric
+trajectory, the inverse answers for the nearest dwelling and the safety-code checks.
+
+``run(plan)`` is shared by the web (POST /api/v1/ballistic), the CLI (``rsoplan
+ballistic``) and the assessment, which takes blue = ``expected_range_m``, amber =
+``half_max_range_m`` and red = ``max_range_m``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from app.errors import PlanError
+from app.formats.eng import EngError, EngMotor, parse_eng, pick_motor
+from app.physics import ballistic as bal
+from app.physics.errors import ModelInputError
+from app.physics.trajectory import (
+    DEFAULT_COAST_STEP_S,
+    DEFAULT_STEP_S,
+    Airframe,
+    FloatArray,
+    Launch,
+    ThrustCurve,
+    TrajectoryResult,
+    WindTable,
+    simulate,
+)
+from app.schemas.ballistic import (
+    BallisticAnswer,
+    ImpactPoint,
+    MotorFigures,
+    PaperEstimate,
+    RangePoint,
+    SafetyCode,
+)
+from app.schemas.plan import Plan
+from app.services.convert import atmosphere_from_plan, plan_error, wind_profile_from_plan
+
+MotorLookup = Callable[[str], str | None]
+DEFAULT_ANGLES_DEG = tuple(float(a) for a in range(61))
+MIN_THRUST_TO_WEIGHT = 1.0
+ADVISED_THRUST_TO_WEIGHT = 5.0
+WIND_TABLE_STEP_M = 25.0
+REFINE_ANGLES = 11
+
+PHYSICS_FIELDS = {
+    "dry_mass_kg": "rocket.dry_mass_kg",
+    "reference_area_m2": "rocket.body_diameter_m",
+    "drag_coefficient": "rocket.drag_coefficient",
+    "drag_curve": "rocket.drag_curve",
+    "rail_length_m": "flight.rail_length_m",
+    "azimuth_deg": "flight.launch_azimuth_deg",
+    "site_elevation_m": "site.elevation_m",
+    "angles_deg": "ballistic.angles_deg",
+    "thrust": "motor",
+    "thrust_n": "motor.eng",
+    "time_s": "motor.eng",
+    "propellant_mass_kg": "motor.eng",
+    "flight": "flight",
+}
+
+LABEL_NUMERIC = "numeric point-mass trajectory (MODEL.md 8; RK4, drag, thrust curve, rail)"
+LABEL_PAPER_VT = "paper eq. 1: r = 2 V t sin(theta) with the user's V and t"
+LABEL_PAPER_H = "paper eq. 1 from the apogee alone: r = 2 h sin(2 theta) (no drag)"
+LABEL_TARTAGLIA = "Tartaglia's rule: 2 x apogee (no drag)"
+
+
+def _curve_angles(plan: Plan) -> list[float]:
+    if plan.ballistic is not None and plan.ballistic.angles_deg is not None:
+        return [float(a) for a in plan.ballistic.angles_deg]
+    return list(DEFAULT_ANGLES_DEG)
+
+
+def method_of(plan: Plan) -> str:
+    """API.md: the plan's ``ballistic.method``; default numeric with a motor, paper without."""
+    if plan.ballistic is not None and plan.ballistic.method is not None:
+        return plan.ballistic.method
+    return "numeric" if plan.motor is not None else "paper"
+
+
+def load_motor(plan: Plan, motors: MotorLookup | None) -> EngMotor:
+    """The plan's motor from its .eng text or an uploaded motor's id."""
+    block = plan.motor
+    if block is None:
+        raise PlanError.single("motor", "the numeric method needs a motor block (RASP .eng)")
+    if block.eng is not None:
+        text, field = block.eng, "motor.eng"
+    else:
+        if motors is None:
+            raise PlanError.single(
+                "motor.motor_id", "no motor store here: give the motor as motor.eng text"
+            )
+        found = motors(block.motor_id or "")
+        if found is None:
+            raise PlanError.single("motor.motor_id", f"no uploaded motor {block.motor_id!r}")
+        text, field = found, "motor.motor_id"
+    try:
+        parsed = parse_eng(text)
+    except EngError as exc:
+        raise PlanError.single(field, str(exc)) from exc
+    try:
+        return pick_motor(parsed, block.designation)
+    except LookupError as exc:
+        raise PlanError.single("motor.designation", str(exc)) from exc
+
+
+def motor_figures(motor: EngMotor) -> MotorFigures:
+    return MotorFigures(
+        designation=motor.designation,
+        manufacturer=motor.manufacturer,
+        diameter_mm=motor.diameter_mm,
+        length_mm=motor.length_mm,
+        delays=motor.delays,
+        propellant_kg=motor.propellant_kg,
+        total_kg=motor.total_kg,
+        total_impulse_ns=motor.total_impulse_ns,
+        burn_time_s=motor.burn_time_s,
+        average_thrust_n=motor.average_thrust_n,
+        max_thrust_n=motor.max_thrust_n,
+        impulse_class=motor.impulse_class,
+        points=len(motor.time_s),
+    )
+
+
+def _wind_table(plan: Plan) -> WindTable | None:
+    """The plan's wind (MODEL.md section 4) on a 25 m grid plus its own levels."""
+    if plan.wind is None:
+        return None
+    profile = wind_profile_from_plan(plan)
+    ext = profile.extension
+    top = max(profile.top_m_amsl, ext.zero_altitude_m_amsl) + 1_000.0
+    bottom = min(profile.bottom_m_amsl, plan.site.elevation_m) - 100.0
+    levels = [lv.altitude_m_amsl for lv in profile.levels]
+    grid = np.unique(np.concatenate((np.arange(bottom, top, WIND_TABLE_STEP_M), levels, [top])))
+    at = profile.at(grid)
+    return WindTable(grid, at.east_ms, at.north_ms)
+
+
+@dataclass(frozen=True)
+class _Numeric:
+    main: TrajectoryResult
+    thrust_to_weight: float
+    motor: EngMotor
+    fly: Callable[..., TrajectoryResult]
+
+
+def _numeric_setup(plan: Plan, motors: MotorLookup | None, warnings: list[str]) -> _Numeric:
+    motor = load_motor(plan, motors)
+    rocket, flight = plan.rocket, plan.flight
+    atmosphere = atmosphere_from_plan(plan)
+    liftoff_kg = rocket.dry_mass_kg + motor.propellant_kg
+    thrust_to_weight = motor.average_thrust_n / (liftoff_kg * atmosphere.g_ms2)
+    if thrust_to_weight < MIN_THRUST_TO_WEIGHT:
+        raise PlanError.single(
+            "motor",
+            f"cannot lift off the rail: thrust-to-weight {thrust_to_weight:.2f} (average "
+            f"thrust {motor.average_thrust_n:.0f} N of {motor.designation} against a liftoff "
+            f"weight of {liftoff_kg * atmosphere.g_ms2:.0f} N, rocket.dry_mass_kg + propellant)",
+        )
+    if thrust_to_weight < ADVISED_THRUST_TO_WEIGHT:
+        warnings.append(
+            f"thrust-to-weight {thrust_to_weight:.1f} is below 5, the usual minimum: the "
+            "rocket leaves the rail slowly and weathercocks strongly"
+        )
+    if flight.rail_length_m is None:
+        raise PlanError.single(
+            "flight.rail_length_m",
+            "needed by the numeric method (the rail guides the rocket until it is fast "
+            "enough to fly straight; without it the rail-exit speed is meaningless)",
+        )
+    mach: FloatArray | None = None
+    cd: FloatArray | None = None
+    if rocket.drag_curve is not None:
+        mach = np.array([m for m, _ in rocket.drag_curve])
+        cd = np.array([c for _, c in rocket.drag_curve])
+    try:
+        airframe = Airframe(
+            rocket.dry_mass_kg,
+            np.pi * rocket.body_diameter_m**2 / 4.0,
+            rocket.drag_coefficient,
+            mach,
+            cd,
+        )
+        thrust = ThrustCurve(np.array(motor.time_s), np.array(motor.thrust_n), motor.propellant_kg)
+        launch = Launch(flight.rail_length_m, flight.launch_azimuth_deg, plan.site.elevation_m)
+    except ModelInputError as exc:
+        raise plan_error(exc, PHYSICS_FIELDS) from exc
+    wind = _wind_table(plan)
+
+    def fly(angles: Sequence[float], **steps: float) -> TrajectoryResult:
+        try:
+            return simulate(
+                angles,
+                airframe,
+                thrust=thrust,
+                launch=launch,
+                atmosphere=atmosphere,
+                wind=wind,
+                **steps,
+            )
+        except ModelInputError as exc:
+            raise plan_error(exc, PHYSICS_FIELDS) from exc
+
+    angles = sorted(set(_curve_angles(plan)) | {flight.launch_angle_deg})
+    return _Numeric(fly(angles), thrust_to_weight, motor, fly)
+
+
+def _index(result: TrajectoryResult, angle: float) -> int:
+    return int(np.argmin(np.abs(result.angle_deg - angle)))
+
+
+def _paper(plan: Plan, warnings: list[str]) -> tuple[PaperEstimate, list[RangePoint], bool]:
+    f = plan.flight
+    theta = f.launch_angle_deg
+    h = f.apogee_m_agl
+    curve = _curve_angles(plan)
+    use_vt = f.burnout_velocity_ms is not None and f.time_to_apogee_s is not None
+    if (f.burnout_velocity_ms is None) != (f.time_to_apogee_s is None):
+        given = "burnout_velocity_ms" if f.time_to_apogee_s is None else "time_to_apogee_s"
+        warnings.append(
+            f"flight.{given} alone is not used: the paper's eq. 1 needs both "
+            "burnout_velocity_ms and time_to_apogee_s (the estimate uses the apogee alone)"
+        )
+    if use_vt:
+        v, t = float(f.burnout_velocity_ms or 0.0), float(f.time_to_apogee_s or 0.0)
+        expected = float(bal.paper_range_m(theta, v, t))
+        ranges = bal.paper_range_m(curve, v, t)
+        formula = LABEL_PAPER_VT
+    else:
+        expected = float(bal.paper_range_from_apogee_m(theta, h))
+        ranges = bal.paper_range_from_apogee_m(curve, h)
+        formula = LABEL_PAPER_H
+    max_range = bal.tartaglia_max_range_m(h)
+    estimate = PaperEstimate(
+        expected_range_m=expected,
+        max_range_m=max_range,
+        half_max_range_m=0.5 * max_range,
+        formula=formula,
+    )
+    points = [RangePoint(angle_deg=a, range_m=float(r)) for a, r in zip(curve, ranges, strict=True)]
+    return estimate, points, use_vt
+
+
+def _safety_codes(
+    plan: Plan, max_altitude_m: float, nearest_dwelling_m: float | None
+) -> list[SafetyCode]:
+    f = plan.flight
+    given_angle = f.launch_angle_deg if "launch_angle_deg" in f.model_fields_set else None
+    checks = [
+        bal.nar_site_size(f.apogee_m_agl, plan.site.min_dimension_m),
+        bal.faa_101_25g(max_altitude_m, nearest_dwelling_m),
+        bal.surface_wind_limit(f.surface_wind_ms),
+        bal.launcher_angle_limit(given_angle),
+    ]
+    return [
+        SafetyCode(
+            code=c.code,
+            rule=c.rule,
+            required_m=c.required_m,
+            required=c.required,
+            compared=c.value,
+            unit=c.unit,
+            met=c.met,
+            checked=c.met is not None,
+            message=c.message,
+        )
+        for c in checks
+    ]
+
+
+def run(
+    plan: Plan, *, nearest_dwelling_m: float | None = None, motors: MotorLookup | None = None
+) -> BallisticAnswer:
+    """The ballistic answer of a plan.
+
+    ``nearest_dwelling_m`` overrides ``site.distance_to_nearest_dwelling_m`` (the assessment
+    passes the distance it finds from the site's features); ``motors`` looks up an uploaded
+    motor's .eng text by id (the web passes the store's ``get_motor``).
+    """
+    warnings: list[str] = []
+    dwelling = (
+        nearest_dwelling_m
+        if nearest_dwelling_m is not None
+        else plan.site.distance_to_nearest_dwelling_m
+    )
+    paper, paper_curve, use_vt = _paper(plan, warnings)
+    if method_of(plan) == "numeric":
+        return _run_numeric(plan, motors, dwelling, paper, warnings)
+    return _run_paper(plan, dwelling, paper, paper_curve, use_vt, warnings)
+
+
+def _run_paper(
+    plan: Plan,
+    dwelling: float | None,
+    paper: PaperEstimate,
+    curve: list[RangePoint],
+    use_vt: bool,
+    warnings: list[str],
+) -> BallisticAnswer:
+    f = plan.flight
+    methods = {
+        "expected_range_m": paper.formula,
+        "range_vs_angle": paper.formula,
+        "max_range_m": LABEL_TARTAGLIA,
+        "half_max_range_m": "half of " + LABEL_TARTAGLIA,
+    }
+    v_rail = f.rail_exit_velocity_ms
+    wc_angle = wc_range = None
+    if f.surface_wind_ms is not None and v_rail is not None:
+        wc_angle = bal.weathercock_angle_deg(f.surface_wind_ms, v_rail)
+        wc_range = _paper_range_at(plan, wc_angle, use_vt)
+        methods["weathercock_angle_deg"] = "atan(w / v_rail), v_rail = flight.rail_exit_velocity_ms"
+        methods["weathercock_range_m"] = paper.formula
+    elif f.surface_wind_ms is not None:
+        warnings.append(
+            "weathercocking not estimated: give flight.rail_exit_velocity_ms (the paper method "
+            "has no trajectory of its own)"
+        )
+    max_angle = max_wind = None
+    if dwelling is not None:
+        limit = bal.max_angle_paper(
+            dwelling,
+            apogee_m=f.apogee_m_agl,
+            burnout_velocity_ms=f.burnout_velocity_ms if use_vt else None,
+            time_to_apogee_s=f.time_to_apogee_s if use_vt else None,
+        )
+        max_angle = limit.angle_deg
+        methods["max_launch_angle_deg"] = "inverse of " + paper.formula
+        if not limit.bounded:
+            warnings.append(
+                f"the paper's range stays within {dwelling:.0f} m at every launch angle"
+            )
+        if v_rail is not None and limit.bounded:
+            max_wind = bal.wind_for_angle_ms(max_angle, v_rail)
+            methods["max_surface_wind_ms"] = (
+                "v_rail tan(theta_max), v_rail = flight.rail_exit_velocity_ms"
+            )
+        elif v_rail is None:
+            warnings.append("max_surface_wind_ms not computed: give flight.rail_exit_velocity_ms")
+    codes = _safety_codes(plan, f.apogee_m_agl, dwelling)
+    methods["safety_codes"] = "flight.apogee_m_agl (the plan's expected apogee)"
+    return BallisticAnswer(
+        method="paper",
+        launch_angle_deg=f.launch_angle_deg,
+        launch_azimuth_deg=f.launch_azimuth_deg,
+        expected_range_m=paper.expected_range_m,
+        max_range_m=paper.max_range_m,
+        half_max_range_m=paper.half_max_range_m,
+        max_range_angle_deg=45.0,
+        range_vs_angle=curve,
+        rail_exit_velocity_ms=v_rail,
+        burnout_velocity_ms=f.burnout_velocity_ms,
+        time_to_apogee_s=f.time_to_apogee_s,
+        weathercock_angle_deg=wc_angle,
+        weathercock_range_m=wc_range,
+        nearest_dwelling_m=dwelling,
+        max_launch_angle_deg=max_angle,
+        max_surface_wind_ms=max_wind,
+        paper=paper,
+        safety_codes=codes,
+        methods={**methods, **_user_inputs(plan)},
+        warnings=warnings,
+    )
+
+
+def _user_inputs(plan: Plan) -> dict[str, str]:
+    f = plan.flight
+    out = {}
+    for key in ("burnout_velocity_ms", "time_to_apogee_s", "rail_exit_velocity_ms"):
+        if getattr(f, key) is not None:
+            out[key] = f"user input (flight.{key})"
+    return out
+
+
+def _paper_range_at(plan: Plan, angle: float, use_vt: bool) -> float:
+    f = plan.flight
+    if use_vt:
+        v, t = float(f.burnout_velocity_ms or 0.0), float(f.time_to_apogee_s or 0.0)
+        return float(bal.paper_range_m(angle, v, t))
+    return float(bal.paper_range_from_apogee_m(angle, f.apogee_m_agl))
+
+
+def _run_numeric(
+    plan: Plan,
+    motors: MotorLookup | None,
+    dwelling: float | None,
+    paper: PaperEstimate,
+    warnings: list[str],
+) -> BallisticAnswer:
+    f = plan.flight
+    num = _numeric_setup(plan, motors, warnings)
+    main = num.main
+    theta = f.launch_angle_deg
+    i = _index(main, theta)
+    curve_angles = _curve_angles(plan)
+    curve_idx = [_index(main, a) for a in curve_angles]
+    curve_ranges = main.range_m[curve_idx]
+    peak = int(np.argmax(curve_ranges))
+    max_range = float(curve_ranges[peak])
+    v_rail = float(main.rail_exit_speed_ms[i])
+    label = LABEL_NUMERIC + (", with the plan's wind" if plan.wind is not None else ", still air")
+    methods = {
+        key: label
+        for key in (
+            "expected_range_m",
+            "range_vs_angle",
+            "apogee_m_agl",
+            "time_to_apogee_s",
+            "burnout_velocity_ms",
+            "rail_exit_velocity_ms",
+            "max_mach",
+            "flight_time_s",
+            "impact",
+        )
+    }
+    methods["max_range_m"] = "numeric: the largest range of the range-vs-angle curve"
+    methods["half_max_range_m"] = "half of max_range_m (numeric)"
+
+    extra: list[float] = []
+    wc_angle = None
+    if f.surface_wind_ms is not None:
+        wc_angle = bal.weathercock_angle_deg(f.surface_wind_ms, v_rail)
+        extra.append(wc_angle)
+        methods["weathercock_angle_deg"] = "atan(w / v_rail), v_rail from the numeric trajectory"
+        methods["weathercock_range_m"] = label
+    limit = None
+    bracket: list[float] = []
+    if dwelling is not None:
+        limit = bal.max_angle_from_curve(main.angle_deg[curve_idx], curve_ranges, dwelling)
+        if limit.bounded and limit.feasible:
+            below = [a for a in curve_angles if a <= limit.angle_deg]
+            above = [a for a in curve_angles if a > limit.angle_deg]
+            lo, hi = max(below), min(above)
+            bracket = list(np.linspace(lo, hi, REFINE_ANGLES))
+    refine = num.fly(extra + bracket) if extra or bracket else None
+
+    wc_range = None
+    if wc_angle is not None and refine is not None:
+        wc_range = float(refine.range_m[0])
+    max_angle = max_wind = None
+    if limit is not None and dwelling is not None:
+        max_angle, max_wind = _numeric_limits(
+            limit, refine, len(extra), main, curve_idx, dwelling, warnings
+        )
+        methods["max_launch_angle_deg"] = "inverse of the numeric range-vs-angle curve"
+        methods["max_surface_wind_ms"] = "v_rail tan(theta_max), v_rail numeric at theta_max"
+
+    check = num.fly([theta], step_s=DEFAULT_STEP_S / 2, coast_step_s=DEFAULT_COAST_STEP_S / 2)
+    step_error = float(
+        np.hypot(
+            check.impact_east_m[0] - main.impact_east_m[i],
+            check.impact_north_m[0] - main.impact_north_m[i],
+        )
+    )
+    if step_error > 1e-3 * max(float(main.range_m[i]), 1.0):
+        warnings.append(
+            f"the impact point moves {step_error:.2f} m when the integration step is halved "
+            "(more than 0.1 % of the range)"
+        )
+    methods["step_error_m"] = "the same flight with both RK4 steps halved"
+
+    max_altitude = max(f.apogee_m_agl, float(main.apogee_m_agl.max()))
+    apogee = float(main.apogee_m_agl[i])
+    if abs(apogee - f.apogee_m_agl) > 0.2 * f.apogee_m_agl:
+        warnings.append(
+            f"the numeric apogee {apogee:.0f} m differs from flight.apogee_m_agl "
+            f"{f.apogee_m_agl:.0f} m by more than 20 %: check the motor, mass and drag"
+        )
+    if plan.rocket.drag_curve is not None:
+        top_mach = plan.rocket.drag_curve[-1][0]
+        if float(main.max_mach.max()) > top_mach:
+            warnings.append(
+                f"Mach {float(main.max_mach.max()):.2f} is beyond the drag curve's last point "
+                f"(Mach {top_mach:g}): Cd held at its last value there"
+            )
+    codes = _safety_codes(plan, max_altitude, dwelling)
+    methods["safety_codes"] = (
+        "NAR: flight.apogee_m_agl; FAA: the greater of flight.apogee_m_agl and the numeric apogee"
+    )
+    return BallisticAnswer(
+        method="numeric",
+        launch_angle_deg=theta,
+        launch_azimuth_deg=f.launch_azimuth_deg,
+        expected_range_m=float(main.range_m[i]),
+        max_range_m=max_range,
+        half_max_range_m=0.5 * max_range,
+        max_range_angle_deg=float(curve_angles[peak]),
+        range_vs_angle=[
+            RangePoint(angle_deg=a, range_m=float(r))
+            for a, r in zip(curve_angles, curve_ranges, strict=True)
+        ],
+        apogee_m_agl=apogee,
+        time_to_apogee_s=float(main.time_to_apogee_s[i]),
+        burnout_velocity_ms=float(main.burnout_speed_ms[i]),
+        rail_exit_velocity_ms=v_rail,
+        max_mach=float(main.max_mach[i]),
+        flight_time_s=float(main.flight_time_s[i]),
+        impact=ImpactPoint(
+            east_m=float(main.impact_east_m[i]), north_m=float(main.impact_north_m[i])
+        ),
+        step_error_m=step_error,
+        weathercock_angle_deg=wc_angle,
+        weathercock_range_m=wc_range,
+        nearest_dwelling_m=dwelling,
+        max_launch_angle_deg=max_angle,
+        max_surface_wind_ms=max_wind,
+        thrust_to_weight=num.thrust_to_weight,
+        motor=motor_figures(num.motor),
+        paper=paper,
+        safety_codes=codes,
+        methods=methods,
+        warnings=warnings,
+    )
+
+
+def _numeric_limits(
+    limit: bal.AngleLimit,
+    refine: TrajectoryResult | None,
+    skip: int,
+    main: TrajectoryResult,
+    curve_idx: list[int],
+    dwelling: float,
+    warnings: list[str],
+) -> tuple[float, float | None]:
+    """The largest launch angle within the dwelling's distance and its surface wind."""
+    if not limit.feasible:
+        warnings.append(
+            f"even a vertical launch lands {float(main.range_m[curve_idx].min()):.0f} m away, "
+            f"beyond the nearest dwelling at {dwelling:.0f} m: no launch angle is within it"
+        )
+        return 0.0, 0.0
+    if not limit.bounded or refine is None:
+        warnings.append(
+            f"the range stays within {dwelling:.0f} m at every angle of the curve up to "
+            f"{limit.angle_deg:g} deg: the limits given are lower bounds"
+        )
+        j = curve_idx[int(np.argmax(main.angle_deg[curve_idx]))]
+        v_rail = float(main.rail_exit_speed_ms[j])
+        return limit.angle_deg, bal.wind_for_angle_ms(limit.angle_deg, v_rail)
+    angles = refine.angle_deg[skip:]
+    fine = bal.max_angle_from_curve(angles, refine.range_m[skip:], dwelling)
+    v_rail = float(np.interp(fine.angle_deg, angles, refine.rail_exit_speed_ms[skip:]))
+    return fine.angle_deg, bal.wind_for_angle_ms(fine.angle_deg, v_rail)
+
+
+def summary(answer: BallisticAnswer) -> str:
+    """A few lines for the command line."""
+    lines = [
+        f"Ballistic range ({answer.method}), launch angle {answer.launch_angle_deg:g} deg:",
+        f"  expected {answer.expected_range_m:,.0f} m (blue), half max "
+        f"{answer.half_max_range_m:,.0f} m (amber), max {answer.max_range_m:,.0f} m (red)",
+    ]
+    if answer.apogee_m_agl is not None:
+        lines.append(
+            f"  apogee {answer.apogee_m_agl:,.0f} m AGL at {answer.time_to_apogee_s:.1f} s, "
+            f"burnout {answer.burnout_velocity_ms:.0f} m/s, rail exit "
+            f"{answer.rail_exit_velocity_ms:.1f} m/s, max Mach {answer.max_mach:.2f}"
+        )
+    if answer.weathercock_angle_deg is not None:
+        lines.append(f"  weathercocking: {answer.weathercock_angle_deg:.1f} deg")
+    if answer.max_launch_angle_deg is not None:
+        wind = (
+            f", surface wind at most {answer.max_surface_wind_ms:.1f} m/s"
+            if answer.max_surface_wind_ms is not None
+            else ""
+        )
+        lines.append(
+            f"  nearest dwelling {answer.nearest_dwelling_m:,.0f} m: launch angle at most "
+            f"{answer.max_launch_angle_deg:.1f} deg{wind}"
+        )
+    for code in answer.safety_codes:
+        lines.append(f"  {code.code}: {code.message}")
+    for warning in answer.warnings:
+        lines.append(f"  warning: {warning}")
+    return "\n".join(lines)
