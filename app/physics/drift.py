@@ -29,16 +29,17 @@ Error models:
 
 Arrays are (layers, samples) in memory (each layer's samples contiguous, so the
 Gauss-Markov step runs along rows); ``.T`` gives the (samples, layers) view. Samples are
-processed in chunks so that a million samples stay far under 500 MB. Draws are float64; the
-sines and cosines of the perturbed directions and the per-layer products are float32 (numpy's
-float32 trigonometry is vectorised and ten times faster; its 1e-7 relative error is
-micrometres on a kilometre of drift) and the sums over layers are float64.
+processed in chunks (reused buffers) so that a million samples stay far under 500 MB. The
+Monte Carlo works in float32 (draws, errors, sines and cosines, per-layer displacements:
+numpy's float32 trigonometry is vectorised and ten times faster than float64, and a relative
+error of 1e-7 is a tenth of a millimetre on a kilometre of drift); the sums over layers and
+everything else are float64.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Literal
+from typing import Any, Literal
 
 import numpy as np
 import numpy.typing as npt
@@ -215,11 +216,12 @@ def monte_carlo(
         chunk_samples = max(256, CHUNK_ELEMENTS // max(n_layers, 1))
     sigma_speed, sigma_dir = layer_sigmas(path, errors)
     t = path.layer_time_s
+    f32 = np.float32
     # Distances: speed error and mean speed times the layer time, in one multiply-add.
-    sig_dist = (sigma_speed * t)[:, None]
-    mean_dist = (path.wind.speed_ms * t)[:, None]
-    toward = np.radians(path.wind.direction_from_deg + 180.0)[:, None]
-    sig_dir = sigma_dir[:, None]
+    sig_dist = (sigma_speed * t).astype(f32)[:, None]
+    mean_dist = (path.wind.speed_ms * t).astype(f32)[:, None]
+    toward = np.radians(path.wind.direction_from_deg + 180.0).astype(f32)[:, None]
+    sig_dir = sigma_dir.astype(f32)[:, None]
     phi, innovation = gauss_markov_coefficients(path.layers.mid_m_amsl, errors.correlation_length_m)
     correlated = errors.kind == "correlated"
 
@@ -227,27 +229,29 @@ def monte_carlo(
     north = np.empty(samples)
     layer_east = np.zeros(n_layers)
     layer_north = np.zeros(n_layers)
+    full = min(chunk_samples, samples)
+    z_buffer = np.empty((2, n_layers, full), dtype=f32)
+    cos_buffer = np.empty((n_layers, full), dtype=f32)
     for start in range(0, samples, chunk_samples):
         n = min(chunk_samples, samples - start)
-        z = rng.standard_normal((2, n_layers, n))
+        z = z_buffer if n == full else np.empty((2, n_layers, n), dtype=f32)
+        cos = cos_buffer if n == full else np.empty((n_layers, n), dtype=f32)
+        rng.standard_normal(out=z, dtype=f32)
         if correlated:
             _gauss_markov_in_place(z, phi, innovation)
-        dist = z[0]
+        dist, angle = z[0], z[1]
         dist *= sig_dist
         dist += mean_dist
-        angle = z[1]
         angle *= sig_dir
         angle += toward
-        dist32 = dist.astype(np.float32)
-        sin32 = angle.astype(np.float32)
-        cos32 = np.cos(sin32)
-        np.sin(sin32, out=sin32)
-        sin32 *= dist32
-        cos32 *= dist32
-        east[start : start + n] = sin32.sum(axis=0, dtype=np.float64)
-        north[start : start + n] = cos32.sum(axis=0, dtype=np.float64)
-        layer_east += sin32.sum(axis=1, dtype=np.float64)
-        layer_north += cos32.sum(axis=1, dtype=np.float64)
+        np.cos(angle, out=cos)
+        sin = np.sin(angle, out=angle)
+        sin *= dist
+        cos *= dist
+        east[start : start + n] = sin.sum(axis=0, dtype=np.float64)
+        north[start : start + n] = cos.sum(axis=0, dtype=np.float64)
+        layer_east += sin.sum(axis=1, dtype=np.float64)
+        layer_north += cos.sum(axis=1, dtype=np.float64)
     return DriftSamples(
         east_m=east,
         north_m=north,
@@ -256,13 +260,15 @@ def monte_carlo(
     )
 
 
-def _gauss_markov_in_place(z: FloatArray, phi: FloatArray, innovation: FloatArray) -> None:
+def _gauss_markov_in_place(
+    z: npt.NDArray[np.floating[Any]], phi: FloatArray, innovation: FloatArray
+) -> None:
     """Turn white draws ``z[:, i, :]`` into ``z_i = phi_i z_{i-1} + sqrt(1-phi_i^2) w_i``."""
     tmp = np.empty_like(z[:, 0, :])
     for i in range(1, z.shape[1]):
         row = z[:, i, :]
-        row *= innovation[i]
-        np.multiply(z[:, i - 1, :], phi[i], out=tmp)
+        row *= float(innovation[i])  # Python floats keep a float32 array in float32
+        np.multiply(z[:, i - 1, :], float(phi[i]), out=tmp)
         row += tmp
 
 
