@@ -18,17 +18,20 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Literal
 
 import numpy as np
 import shapely
 from numpy.typing import ArrayLike, NDArray
 from shapely.geometry.base import BaseGeometry
 
-from app.physics.zones import Zone, ZoneSet
+from app.physics.zones import Zone, ZoneName, ZoneSet
 
 KINDS = ("dwelling", "populated_area", "road", "parcel", "inaccessible")
 HABITATION = ("dwelling", "populated_area")
-SEVERITY_ORDER = {"info": 0, "warning": 1, "judgement": 2, "no_go": 3}
+Severity = Literal["info", "warning", "judgement", "no_go"]
+Status = Literal["go", "judgement", "no_go"]
+SEVERITY_ORDER: dict[Severity, int] = {"info": 0, "warning": 1, "judgement": 2, "no_go": 3}
 
 
 @dataclass(frozen=True)
@@ -54,24 +57,26 @@ class SiteFeature:
 @dataclass(frozen=True)
 class Finding:
     rule: str
-    zone: str | None
+    zone: ZoneName | None
     feature: str | None
-    severity: str
+    severity: Severity
     probability: float | None
     message: str
 
 
 @dataclass(frozen=True)
 class Decision:
-    status: str
+    status: Status
     findings: tuple[Finding, ...]
     features_checked: int
 
 
-def status_of(findings: Sequence[Finding]) -> str:
+def status_of(findings: Sequence[Finding]) -> Status:
     """``no_go`` if any finding is, else ``judgement`` if any is, else ``go``."""
     worst = max((SEVERITY_ORDER[f.severity] for f in findings), default=0)
-    return {3: "no_go", 2: "judgement"}.get(worst, "go")
+    if worst >= SEVERITY_ORDER["no_go"]:
+        return "no_go"
+    return "judgement" if worst >= SEVERITY_ORDER["judgement"] else "go"
 
 
 def landing_share(
@@ -138,7 +143,12 @@ class _Rules:
         self.points = None if east_m is None or north_m is None else shapely.points(east_m, north_m)
 
     def add(
-        self, rule: str, zone: str | None, feature: SiteFeature | None, severity: str, text: str
+        self,
+        rule: str,
+        zone: ZoneName | None,
+        feature: SiteFeature | None,
+        severity: Severity,
+        text: str,
     ) -> None:
         share = None
         if feature is not None:
@@ -434,7 +444,7 @@ def information_findings(
     """
     out: list[Finding] = []
 
-    def add(severity: str, text: str) -> None:
+    def add(severity: Severity, text: str) -> None:
         out.append(Finding("information", None, None, severity, None, text))
 
     if not has_wind:

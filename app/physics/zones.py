@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
+from typing import Literal
 
 import numpy as np
 import shapely
@@ -29,14 +30,15 @@ from app.physics.ellipses import Ellipse
 from app.physics.errors import ModelInputError
 
 VERTICES = 720
-ZONE_NAMES = ("green", "blue", "amber", "red")
+ZoneName = Literal["green", "blue", "amber", "red"]
+ZONE_NAMES: tuple[ZoneName, ...] = ("green", "blue", "amber", "red")
 
 
 @dataclass(frozen=True)
 class Zone:
     """One zone: ``polygon`` in local metres; a circle has ``radius_m``, green an ellipse."""
 
-    name: str
+    name: ZoneName
     polygon: Polygon
     center_east_m: float
     center_north_m: float
@@ -79,7 +81,7 @@ def _unit_circle(vertices: int = VERTICES) -> NDArray[np.float64]:
     return np.vstack([ring, ring[:1]])
 
 
-def circle_zone(name: str, radius_m: float) -> Zone:
+def circle_zone(name: ZoneName, radius_m: float) -> Zone:
     """A circle of ``radius_m`` around the launch site (0, 0).
 
     A radius of zero (a vertical launch has no expected ballistic range) gives an empty

@@ -26,7 +26,14 @@ from shapely.geometry.base import BaseGeometry
 from app.errors import PlanError
 from app.formats.geojson import MapShape, geometry_json, parse_features, zones_feature_collection
 from app.formats.kml import zones_kml as kml_document
-from app.physics.decision import HABITATION, Decision, SiteFeature, decide, information_findings
+from app.physics.decision import (
+    HABITATION,
+    Decision,
+    Finding,
+    SiteFeature,
+    decide,
+    information_findings,
+)
 from app.physics.projection import SiteProjection
 from app.physics.zones import Zone, ZoneSet, build_zones
 from app.schemas.assess import (
@@ -61,7 +68,7 @@ def _timestamp(value: datetime | None) -> float | None:
     return (value if value.tzinfo else value.replace(tzinfo=UTC)).timestamp()
 
 
-def _information(plan: Plan) -> list[Any]:
+def _information(plan: Plan) -> list[Finding]:
     wind = plan.wind
     if wind is None:
         return information_findings(has_wind=False)
@@ -141,7 +148,7 @@ def _zone_out(
             margin_percent=zone.margin_percent,
         )
     return ZoneOut(
-        name=zone.name,  # type: ignore[arg-type]
+        name=zone.name,
         shape="circle" if zone.radius_m is not None else "ellipse",
         meaning=MEANINGS[zone.name],
         center_east_m=zone.center_east_m,
@@ -159,16 +166,16 @@ def _decision_out(decision: Decision) -> DecisionOut:
     findings = [
         FindingOut(
             rule=f.rule,
-            zone=f.zone,  # type: ignore[arg-type]
+            zone=f.zone,
             feature=f.feature,
-            severity=f.severity,  # type: ignore[arg-type]
+            severity=f.severity,
             probability=f.probability,
             message=f.message,
         )
         for f in decision.findings
     ]
     return DecisionOut(
-        status=decision.status,  # type: ignore[arg-type]
+        status=decision.status,
         findings=findings,
         features_checked=decision.features_checked,
         site_features_checked=decision.features_checked > 0,
@@ -181,7 +188,9 @@ def run(plan: Plan, *, motors: MotorLookup | None = None) -> AssessAnswer:
     ``motors`` looks up an uploaded motor's .eng text by id (as for the ballistic service).
     """
     site = plan.site
-    projection = SiteProjection(site.lat, site.lon) if site.has_coordinates else None  # type: ignore[arg-type]
+    projection = None
+    if site.lat is not None and site.lon is not None:
+        projection = SiteProjection(site.lat, site.lon)
     features = _features(plan, projection)
     warnings: list[str] = []
     nearest = _nearest_dwelling_m(plan, features, warnings)
