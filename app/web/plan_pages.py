@@ -83,7 +83,11 @@ def _figures(row: AssessmentRow) -> list[dict[str, str]]:
     mean = drift.get("mean_landing") or {}
     candidates: list[tuple[str, str | None]] = [
         ("Site", plan.get("site", {}).get("name")),
+        ("Site elevation", _number(plan.get("site", {}).get("elevation_m"), "m AMSL")),
+        ("Rocket", plan.get("rocket", {}).get("name")),
+        ("Dry mass", _number(plan.get("rocket", {}).get("dry_mass_kg"), "kg", 2)),
         ("Apogee", _number(plan.get("flight", {}).get("apogee_m_agl"), "m AGL")),
+        ("Main deploys at", _number(plan.get("flight", {}).get("main_deploy_m_agl"), "m AGL")),
         ("Launch angle", _number(plan.get("flight", {}).get("launch_angle_deg"), "deg", 1)),
         ("Launch time", row.launch_time),
         ("Wind source", row.wind_source),
