@@ -241,6 +241,10 @@ def test_geojson_matches_the_zones_to_a_metre(
     stored = AssessAnswer.model_validate_json(base_answer.model_dump_json())
     out = assess.zones_geojson(stored)
     assert out == assess.zones_geojson(base_answer)
+    # the store keeps the answer as JSON and validates the loaded dict
+    from_dict = AssessAnswer.model_validate(json.loads(base_answer.model_dump_json()))
+    assert assess.zones_geojson(from_dict) == out
+    assert assess.zones_kml(from_dict) == assess.zones_kml(base_answer)
     jsonschema.validate(json.loads(json.dumps(out)), SCHEMA)
     by_zone = {f["properties"]["zone"]: f for f in out["features"] if "zone" in f["properties"]}
     assert set(by_zone) == {"green", "blue", "amber", "red"}

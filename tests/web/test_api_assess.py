@@ -29,6 +29,14 @@ def test_assess_answers_with_the_api_keys(client: TestClient, plan: dict[str, An
     assert len(body["drift"]["landing_points"]) == plan["simulation"]["samples"]
 
 
+def test_http_answer_is_the_service_answer(client: TestClient, plan: dict[str, Any]) -> None:
+    from app.schemas.plan import Plan
+    from app.services import assess
+
+    body = client.post("/api/v1/assess", json=_with_site(plan)).json()
+    assert body == json.loads(assess.run(Plan.model_validate(plan)).model_dump_json())
+
+
 def test_geojson_export(client: TestClient, plan: dict[str, Any]) -> None:
     r = client.post("/api/v1/assess/zones.geojson", json=_with_site(plan))
     assert r.status_code == 200, r.text
