@@ -1,7 +1,22 @@
-"""JSON routes for ballistic (API.md); the issue that builds them adds the routes."""
+"""POST /api/v1/ballistic: ballistic ranges, the range-vs-angle curve, the launch-angle and
+surface-wind limits and the safety-code checks of a plan (API.md, MODEL.md section 8)."""
 
 from __future__ import annotations
 
-from fastapi import APIRouter
+from fastapi import APIRouter, Request
+
+from app.schemas.ballistic import BallisticAnswer
+from app.schemas.plan import Plan
+from app.services import ballistic as ballistic_service
+from app.web.deps import RunnerDep
 
 router = APIRouter(prefix="/api/v1", tags=["ballistic"])
+
+
+@router.post("/ballistic", response_model=BallisticAnswer)
+async def post_ballistic(plan: Plan, request: Request, runner: RunnerDep) -> BallisticAnswer:
+    """The plan's ballistic answer; ``motor.motor_id`` refers to a motor uploaded to
+    POST /api/v1/motors. 422 names each bad field (and the .eng line for a bad motor)."""
+    store = getattr(request.app.state, "store", None)
+    lookup = store.get_motor if store is not None else None
+    return await runner.run(ballistic_service.run, plan, motors=lookup)

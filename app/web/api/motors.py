@@ -1,7 +1,101 @@
-"""JSON routes for motors (API.md); the issue that builds them adds the routes."""
+"""Motors: parse a RASP .eng text, upload one for plans to refer to, read it back (API.md).
+
+An upload is read in chunks and refused past ``settings.max_upload_bytes``; the user's file
+name is never used as a path (the text goes into the database, one row per motor of the
+file, each under a new random id).
+"""
 
 from __future__ import annotations
 
-from fastapi import APIRouter
+from fastapi import APIRouter, UploadFile
+from fastapi.concurrency import run_in_threadpool
+
+from app.errors import NotFound, PlanError
+from app.formats.eng import EngError, EngMotor, parse_eng
+from app.schemas.ballistic import (
+    MotorsParseAnswer,
+    MotorsParseRequest,
+    ParsedMotor,
+    StoredMotor,
+    StoredMotorDetail,
+    StoredMotors,
+)
+from app.schemas.plan import Motor
+from app.services.ballistic import motor_figures
+from app.web.auth import ApiWrite
+from app.web.deps import SettingsDep, StoreDep
 
 router = APIRouter(prefix="/api/v1", tags=["motors"])
+CHUNK_BYTES = 64 * 1024
+
+
+def _parse(text: str, field: str) -> list[EngMotor]:
+    try:
+        return parse_eng(text)
+    except EngError as exc:
+        raise PlanError.single(field, str(exc)) from exc
+
+
+@router.post("/motors/parse")
+def parse_motors(body: MotorsParseRequest) -> MotorsParseAnswer:
+    """The motors of a .eng text as plan ``motor`` blocks with their figures."""
+    return MotorsParseAnswer(
+        motors=[
+            ParsedMotor(
+                motor=Motor(eng=m.text, designation=m.designation),
+                figures=motor_figures(m),
+                time_s=list(m.time_s),
+                thrust_n=list(m.thrust_n),
+            )
+            for m in _parse(body.text, "text")
+        ]
+    )
+
+
+async def _read_limited(file: UploadFile, limit: int) -> bytes:
+    data = bytearray()
+    while chunk := await file.read(CHUNK_BYTES):
+        data.extend(chunk)
+        if len(data) > limit:
+            raise PlanError.single("file", f"larger than this server's limit of {limit} bytes")
+    return bytes(data)
+
+
+@router.post("/motors", status_code=201, dependencies=[ApiWrite])
+async def upload_motors(file: UploadFile, settings: SettingsDep, store: StoreDep) -> StoredMotors:
+    """Store each motor of an uploaded .eng file; a plan refers to one by ``motor_id``."""
+    raw = await _read_limited(file, settings.max_upload_bytes)
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError:
+        text = raw.decode("latin-1")  # old .eng files from Windows tools; any byte decodes
+    if "\x00" in text:
+        raise PlanError.single("file", "not a text file (it holds NUL bytes)")
+    motors = _parse(text, "file")
+    stored = []
+    for m in motors:
+        motor_id = await run_in_threadpool(store.add_motor, m.designation, m.text)
+        stored.append(
+            StoredMotor(
+                id=motor_id,
+                motor=Motor(motor_id=motor_id, designation=m.designation),
+                figures=motor_figures(m),
+            )
+        )
+    return StoredMotors(motors=stored)
+
+
+@router.get("/motors/{motor_id}")
+def read_motor(motor_id: str, store: StoreDep) -> StoredMotorDetail:
+    text = store.get_motor(motor_id)
+    if text is None:
+        raise NotFound(f"no uploaded motor {motor_id}")
+    m = _parse(text, "id")[0]
+    return StoredMotorDetail(
+        id=motor_id,
+        motor=Motor(motor_id=motor_id, designation=m.designation),
+        figures=motor_figures(m),
+        eng=text,
+        time_s=list(m.time_s),
+        thrust_n=list(m.thrust_n),
+    )
