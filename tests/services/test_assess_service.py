@@ -361,3 +361,17 @@ def test_cli_kml_without_coordinates_exits_2(
 
     assert main(["assess", "example", "--kml", str(tmp_path / "z.kml")]) == 2
     assert "error: site.lat: KML needs" in capsys.readouterr().err
+
+
+def test_numeric_ballistic_sets_the_circles(plan: dict[str, Any]) -> None:
+    k450 = (FIXTURES.parent / "motors" / "k450.eng").read_text()
+    data = json.loads(json.dumps(plan))
+    data["rocket"].update(dry_mass_kg=3.0, body_diameter_m=0.056)
+    data["flight"].update(apogee_m_agl=2000.0, main_deploy_m_agl=300.0, rail_length_m=3.0)
+    data["motor"] = {"eng": k450}
+    answer = assess.run(_plan(data))
+    b = answer.ballistic
+    assert b.method == "numeric"
+    assert answer.zones.blue.radius_m == b.expected_range_m
+    assert answer.zones.amber.radius_m == b.half_max_range_m
+    assert answer.zones.red.radius_m == b.max_range_m
