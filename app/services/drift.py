@@ -21,6 +21,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from pydantic import TypeAdapter
 
 from app import __version__
 from app.physics.drift import (
@@ -73,6 +74,9 @@ SIMULATION_FIELDS = {
     "samples": "simulation.samples",
     **FLIGHT_FIELDS,
 }
+# One validation in pydantic-core for all rows: much faster than a model per row.
+_PROFILE = TypeAdapter(list[ProfileLayer])
+_WIND_USED = TypeAdapter(list[WindUsed])
 # Centimetres are far below the model's accuracy and keep the JSON small.
 POINT_DECIMALS = 2
 
@@ -216,9 +220,7 @@ def _descent(result: DriftResult, sources: list[str], mass_kg: float) -> Descent
         strict=True,
     )
     names = list(ProfileLayer.model_fields)
-    profile = [
-        ProfileLayer.model_construct(**dict(zip(names, row, strict=True))) for row in columns
-    ]
+    profile = _PROFILE.validate_python([dict(zip(names, row, strict=True)) for row in columns])
     v = path.touchdown_speed_ms
     return Descent(
         time_s=path.descent_time_s,
@@ -242,7 +244,7 @@ def _wind_used(result: DriftResult, errors: ErrorModel, sources: list[str]) -> l
         strict=True,
     )
     names = list(WindUsed.model_fields)
-    return [WindUsed.model_construct(**dict(zip(names, row, strict=True))) for row in rows]
+    return _WIND_USED.validate_python([dict(zip(names, row, strict=True)) for row in rows])
 
 
 def _warnings(
