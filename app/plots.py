@@ -113,6 +113,27 @@ def ellipse_xy(
     return east, north
 
 
+def drift_of(answer: Mapping[str, Any]) -> Mapping[str, Any]:
+    """The drift part of an assess answer ({} when the plan had no wind), or a drift answer."""
+    if "zones" in answer or "decision" in answer:
+        return answer.get("drift") or {}
+    return answer
+
+
+def _exterior(geometry: Mapping[str, Any]) -> tuple[FloatArray, FloatArray] | None:
+    """The outer ring(s) of a GeoJSON Polygon or MultiPolygon, NaN between polygons."""
+    kind, coords = geometry.get("type"), geometry.get("coordinates")
+    if not coords:
+        return None
+    polygons = [coords] if kind == "Polygon" else coords if kind == "MultiPolygon" else []
+    if not polygons:
+        return None
+    gap = np.full((1, 2), np.nan)
+    blocks = [b for poly in polygons for b in (np.asarray(poly[0], dtype=np.float64), gap)]
+    ring = np.concatenate(blocks[:-1])
+    return ring[:, 0], ring[:, 1]
+
+
 def zone_outlines(zones: Mapping[str, Any] | None) -> dict[str, tuple[FloatArray, FloatArray]]:
     """Each zone's outline in local metres, from its radius or its ellipse (red first)."""
     outlines: dict[str, tuple[FloatArray, FloatArray]] = {}
@@ -120,8 +141,12 @@ def zone_outlines(zones: Mapping[str, Any] | None) -> dict[str, tuple[FloatArray
         zone = (zones or {}).get(name)
         if not zone:
             continue
+        # The zone as the decision used it (the ellipse grown by its margin) when given.
+        drawn = _exterior(zone.get("geometry_local") or {})
         ellipse = zone.get("ellipse")
-        if ellipse:
+        if drawn is not None:
+            outlines[name] = drawn
+        elif ellipse:
             outlines[name] = ellipse_xy(
                 float(ellipse["center_east_m"]),
                 float(ellipse["center_north_m"]),
@@ -141,7 +166,7 @@ def zone_outlines(zones: Mapping[str, Any] | None) -> dict[str, tuple[FloatArray
 def _zone_label(name: str, zone: Mapping[str, Any]) -> str:
     if zone.get("radius_m") is not None:
         return f"{name.capitalize()} zone (r {float(zone['radius_m']) / 1000:.2f} km)"
-    probability = zone.get("probability")
+    probability = zone.get("probability") or (zone.get("ellipse") or {}).get("probability")
     if probability is not None:
         return f"Green zone ({float(probability) * 100:g} % ellipse)"
     return f"{name.capitalize()} zone"
@@ -209,7 +234,7 @@ def zones_figure(
 
     ``answer`` is an assess answer (``drift``, ``zones``...) or a drift answer alone.
     """
-    drift: Mapping[str, Any] = answer.get("drift") or answer
+    drift = drift_of(answer)
     zones: Mapping[str, Any] = answer.get("zones") or {}
     traces: list[dict[str, Any]] = []
     for name, (east, north) in zone_outlines(zones).items():
@@ -248,16 +273,16 @@ def zones_figure(
                 float(mean["east_m"]),
                 float(mean["north_m"]),
                 "Mean landing point",
-                "#000000",
+                "#d100d1",
                 "x",
-                14,
+                15,
                 "mean_landing",
             )
         )
     sub_e, sub_n = _sub_apogee(drift, apogee_offset_m)
-    traces.append(_marker(sub_e, sub_n, "Sub-apogee point", "#6a1b9a", "triangle-up", 12, "apogee"))
-    traces.append(_marker(0.0, 0.0, "Launch site", "#000000", "star", 15, "site"))
     traces += feature_traces_local(features_local)
+    traces.append(_marker(sub_e, sub_n, "Sub-apogee point", "#6a1b9a", "triangle-up", 16, "apogee"))
+    traces.append(_marker(0.0, 0.0, "Launch site", "#000000", "star", 14, "site"))
     layout = _layout(
         "Zones around the launch site",
         xaxis=_axis("km east of the launch site", constrain="domain"),
@@ -310,12 +335,13 @@ def map_figure(
 
     ``to_lonlat(east_m, north_m) -> (lon, lat)`` is the site's projection (vectorised).
     """
-    drift: Mapping[str, Any] = answer.get("drift") or answer
+    drift = drift_of(answer)
     zones: Mapping[str, Any] = answer.get("zones") or {}
     traces: list[dict[str, Any]] = []
     outlines = zone_outlines(zones)
     for name, (east, north) in outlines.items():
-        lon, lat = to_lonlat(east, north)
+        lonlat = _exterior((zones.get(name) or {}).get("geometry") or {})
+        lon, lat = lonlat if lonlat is not None else to_lonlat(east, north)
         traces.append(
             {
                 "type": "scattermap",
@@ -345,13 +371,16 @@ def map_figure(
                 "meta": {"role": "landing"},
             }
         )
-    specials: list[tuple[float, float, str, str]] = [(0.0, 0.0, "Launch site", "#000000")]
+    sub_e, sub_n = _sub_apogee(drift, apogee_offset_m)
+    specials: list[tuple[float, float, str, str, int]] = [
+        (sub_e, sub_n, "Sub-apogee point", "#6a1b9a", 16)
+    ]
     mean = drift.get("mean_landing") or {}
     if "east_m" in mean:
-        specials.append((float(mean["east_m"]), float(mean["north_m"]), "Mean landing", "#111"))
-    sub_e, sub_n = _sub_apogee(drift, apogee_offset_m)
-    specials.append((sub_e, sub_n, "Sub-apogee point", "#6a1b9a"))
-    for east_m, north_m, name, colour in specials:
+        east, north = float(mean["east_m"]), float(mean["north_m"])
+        specials.append((east, north, "Mean landing point", "#d100d1", 14))
+    specials.append((0.0, 0.0, "Launch site", "#000000", 10))
+    for east_m, north_m, name, colour, size in specials:
         lon, lat = to_lonlat(np.array([east_m]), np.array([north_m]))
         traces.append(
             {
@@ -360,7 +389,7 @@ def map_figure(
                 "lat": _round(lat, 6),
                 "mode": "markers",
                 "name": name,
-                "marker": {"color": colour, "size": 12},
+                "marker": {"color": colour, "size": size},
                 "meta": {"role": name.lower().replace(" ", "_")},
             }
         )
@@ -370,7 +399,7 @@ def map_figure(
         map={
             "style": "open-street-map",
             "center": {"lat": lat_deg, "lon": lon_deg},
-            "zoom": zoom_for(float(red), lat_deg),
+            "zoom": zoom_for(float(red), lat_deg, pixels=420.0),
         },
         margin={"l": 10, "r": 10, "t": 50, "b": 10},
         legend={"orientation": "v", "x": 0.01, "y": 0.99, "bgcolor": "rgba(255,255,255,0.85)"},

@@ -20,11 +20,13 @@
   function drawMap() {
     if (done) return;
     done = true;
-    status.textContent = "Map tiles loaded from tile.openstreetmap.org.";
-    el.setAttribute("data-view", "map");
-    Plotly.newPlot(el, figures.map.data, figures.map.layout, figures.map.config).catch(function () {
+    Plotly.newPlot(el, figures.map.data, figures.map.layout, figures.map.config).then(function () {
+      status.textContent = "Map tiles loaded from tile.openstreetmap.org.";
+      el.setAttribute("data-view", "map");
+    }).catch(function () {
       done = false;
-      drawLocal("the map could not be drawn");
+      Plotly.purge(el);
+      drawLocal("the map could not be drawn here");
     });
   }
 

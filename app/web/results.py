@@ -61,12 +61,17 @@ class Results:
 
     @property
     def drift(self) -> dict[str, Any]:
-        drift: dict[str, Any] = self.answer.get("drift") or self.answer
-        return drift
+        return dict(plots.drift_of(self.answer))
 
     @property
     def ballistic(self) -> dict[str, Any] | None:
         return self.answer.get("ballistic")
+
+    @property
+    def warnings(self) -> list[str]:
+        """The answer's warnings and the drift's, each once, in order."""
+        every = list(self.answer.get("warnings") or []) + list(self.drift.get("warnings") or [])
+        return list(dict.fromkeys(every))
 
     def context(self) -> dict[str, Any]:
         decision = self.answer.get("decision")
@@ -95,6 +100,7 @@ class Results:
             "app_version": __version__,
             "seed": self.drift.get("seed", self.plan.simulation.seed),
             "samples": self.drift.get("samples", self.plan.simulation.samples),
+            "warnings": self.warnings,
             "fmt": fmt,
             "zone_size": zone_size,
         }
@@ -146,7 +152,7 @@ def _offset(plan: Plan) -> tuple[float, float]:
 
 
 def figures_for(plan: Plan, answer: dict[str, Any]) -> dict[str, plots.Figure]:
-    drift: dict[str, Any] = answer.get("drift") or answer
+    drift = dict(plots.drift_of(answer))
     figures: dict[str, plots.Figure] = {
         "zones": plots.zones_figure(
             answer, apogee_offset_m=_offset(plan), features_local=features_local(plan)
@@ -160,9 +166,7 @@ def figures_for(plan: Plan, answer: dict[str, Any]) -> dict[str, plots.Figure]:
         figures["descent_time"], figures["descent_speed"] = descent
     ballistic = answer.get("ballistic")
     if ballistic:
-        dwelling = plan.site.distance_to_nearest_dwelling_m or ballistic.get(
-            "distance_to_nearest_dwelling_m"
-        )
+        dwelling = answer.get("nearest_dwelling_m") or plan.site.distance_to_nearest_dwelling_m
         curve = plots.range_figure(
             ballistic, launch_angle_deg=plan.flight.launch_angle_deg, dwelling_m=dwelling
         )

@@ -1,0 +1,393 @@
+"""The pages, server side: every page and its JSON twin, the form round trip, bad input kept
+and marked, autoescaping, and the offline assets (through the real app, TestClient)."""
+
+from __future__ import annotations
+
+import html
+import json
+import re
+from typing import Any
+
+import pytest
+from fastapi.testclient import TestClient
+
+from app.examples import example_plan
+from app.schemas.plan import Plan
+from app.web import forms
+from app.web.results import _service
+
+
+def example_form() -> dict[str, str]:
+    return dict(forms.form_from_plan(example_plan()).values)
+
+
+def api_path() -> str:
+    _module, kind = _service()
+    return f"/api/v1/{kind}"
+
+
+def embedded_json(page: str, element_id: str) -> dict[str, Any]:
+    pattern = rf'<script type="application/json" id="{element_id}">(.*?)</script>'
+    match = re.search(pattern, page, re.S)
+    assert match, f"the page embeds #{element_id} as JSON"
+    data: dict[str, Any] = json.loads(match.group(1))
+    return data
+
+
+def figures_of(page: str) -> dict[str, Any]:
+    return embedded_json(page, "figures-data")
+
+
+def plan_json_of(page: str) -> str:
+    match = re.search(r'name="plan_json" value="([^"]*)"', page)
+    assert match, "the results page carries its plan"
+    return html.unescape(match.group(1))
+
+
+def field_tag(page: str, name: str) -> str:
+    match = re.search(rf'<(?:input|select|textarea)[^>]*\bname="{re.escape(name)}"[^>]*>', page)
+    assert match, f"no field {name} on the page"
+    return match.group(0)
+
+
+def error_text(page: str, name: str) -> str:
+    match = re.search(rf'<span class="field-error" id="e-{re.escape(name)}">(.*?)</span>', page)
+    return html.unescape(match.group(1)) if match else ""
+
+
+# --- the form --------------------------------------------------------------------------
+
+
+def test_form_opens_filled_with_the_example(client: TestClient) -> None:
+    response = client.get("/")
+    assert response.status_code == 200
+    page = response.text
+    assert 'value="BROHP 2006 spreadsheet example"' in field_tag(page, "site_name")
+    assert 'value="24000"' in field_tag(page, "flight_apogee_ft")
+    assert 'value="750"' in field_tag(page, "site_elevation_ft")
+    assert 'value="60"' in field_tag(page, "main_diameter_in")
+    # the F214 table: seven levels, the VRB tick on 2,000 ft
+    assert len(re.findall(r'name="wind_altitude_\d+"', page)) == 7
+    assert "checked" in field_tag(page, "wind_variable_4")
+    # every labelled number field says its unit
+    for label in ("(ft AMSL)", "(in)", "(sq in)", "(ft AGL)", "(kt)", "(deg true)"):
+        assert label in page
+    assert "<details" in page and "Atmosphere" in page
+
+
+def test_form_has_a_json_twin(client: TestClient) -> None:
+    twin = client.get("/", headers={"Accept": "application/json"})
+    assert twin.status_code == 200
+    assert twin.json() == {"plan": example_plan()}
+    assert client.get("/index.json").json() == twin.json()
+
+
+def test_pages_link_only_to_this_server(client: TestClient) -> None:
+    form = client.get("/").text
+    results = client.post("/assess", data=example_form()).text
+    for page in (form, results):
+        refs = re.findall(r'(?:src|href|action)="([^"]*)"', page)
+        assert refs
+        assert all(ref.startswith(("/", "#", "data:")) for ref in refs), refs
+
+
+def test_form_round_trip_gives_the_example_plan(plan: dict[str, Any]) -> None:
+    state = forms.form_from_plan(plan)
+    parsed, _ = forms.plan_from_form(state.values)
+    expected = Plan.model_validate(plan)
+    got = parsed.model_dump()
+    want = expected.model_dump()
+    # the form writes 750 ft and reads it back: the SI value may differ in the last bit
+    assert json.loads(json.dumps(got), parse_float=lambda s: round(float(s), 9)) == json.loads(
+        json.dumps(want), parse_float=lambda s: round(float(s), 9)
+    )
+
+
+def test_form_round_trip_of_every_way_and_unit(plan: dict[str, Any]) -> None:
+    plan["site"].update({"lat": 51.45, "lon": -2.58, "distance_to_nearest_dwelling_m": 4000.0})
+    plan["rocket"]["drogue"] = {"descent_rate_ms": 24.384}  # 80 ft/s
+    plan["rocket"]["main"] = {"cd_area_m2": 0.9290304}  # 10 sq ft
+    plan["flight"].update(
+        {
+            "launch_time": "2026-06-13T11:00:00Z",
+            "burnout_velocity_ms": 300.0,
+            "launch_azimuth_deg": 90.0,
+        }
+    )
+    plan["wind"].update({"speed_unit": "ms", "direction": "toward", "altitude_unit": "m"})
+    state = forms.form_from_plan(plan)
+    assert state.value("drogue_way") == "rate" and state.value("drogue_rate_fps") == "80"
+    assert state.value("main_way") == "cd_area" and state.value("main_cd_area_sqft") == "10"
+    assert state.value("flight_launch_time") == "2026-06-13T11:00"
+    parsed, _ = forms.plan_from_form(state.values)
+    assert parsed.rocket.drogue is not None and parsed.rocket.main is not None
+    assert parsed.rocket.drogue.descent_rate_ms == pytest.approx(24.384)
+    assert parsed.rocket.main.cd_area_m2 == pytest.approx(0.9290304)
+    assert parsed.flight.launch_time is not None
+    assert parsed.flight.launch_time.isoformat() == "2026-06-13T11:00:00+00:00"
+    assert parsed.site.lat == 51.45 and parsed.site.lon == -2.58
+    assert parsed.wind is not None
+    assert (parsed.wind.speed_unit, parsed.wind.direction, parsed.wind.altitude_unit) == (
+        "ms",
+        "toward",
+        "m",
+    )
+
+
+def test_form_units_convert_to_si() -> None:
+    values = example_form()
+    values.update({"rocket_mass": "20", "rocket_mass_unit": "lb", "flight_apogee_ft": "10 000"})
+    parsed, _ = forms.plan_from_form(values)
+    assert parsed.rocket.dry_mass_kg == pytest.approx(20 * 0.45359237)
+    assert parsed.flight.apogee_m_agl == pytest.approx(3048.0)
+    assert parsed.rocket.body_diameter_m == pytest.approx(3 * 0.0254)
+    assert parsed.rocket.fin_area_m2 == pytest.approx(18 * 0.0254**2)
+    assert parsed.atmosphere.lapse_k_per_m == pytest.approx(0.008)
+
+
+def test_blank_optional_fields_take_the_defaults() -> None:
+    values = example_form()
+    for name in ("atm_rho0", "atm_t0_k", "atm_lapse_k_per_km", "sim_samples", "sim_layer_ft"):
+        values[name] = ""
+    parsed, _ = forms.plan_from_form(values)
+    assert parsed.atmosphere.rho0_kgm3 == 1.225 and parsed.atmosphere.lapse_k_per_m == 0.008
+    assert parsed.simulation.samples == 2000
+
+
+def test_an_added_empty_wind_row_is_ignored_and_rows_keep_their_numbers() -> None:
+    values = example_form()
+    del values["wind_altitude_3"], values["wind_direction_3"], values["wind_speed_3"]
+    values.update({"wind_altitude_9": "", "wind_direction_9": "", "wind_speed_9": ""})
+    values.update({"wind_altitude_12": "30000", "wind_direction_12": "45", "wind_speed_12": "30"})
+    parsed, _ = forms.plan_from_form(values)
+    assert parsed.wind is not None
+    assert [lv.altitude for lv in parsed.wind.levels] == [
+        24000,
+        18000,
+        10000,
+        2000,
+        1000,
+        0,
+        30000,
+    ]
+
+
+# --- the results page and its twin -----------------------------------------------------
+
+
+def test_results_page_shows_the_decision_first_then_the_plots(client: TestClient) -> None:
+    response = client.post("/assess", data=example_form())
+    assert response.status_code == 200
+    page = response.text
+    decision = page.index('id="decision"')
+    assert decision < page.index('data-figure="zones"') < page.index("±3 sigma")
+    figures = figures_of(page)
+    assert {"zones", "wind_speed", "wind_heading", "descent_time", "descent_speed"} <= set(figures)
+    zones = figures["zones"]
+    assert zones["layout"]["yaxis"]["scaleanchor"] == "x"
+    roles = [trace["meta"]["role"] for trace in zones["data"]]
+    assert {"landing", "mean_landing", "apogee", "site"} <= set(roles)
+    landing = next(t for t in zones["data"] if t["meta"]["role"] == "landing")
+    assert len(landing["x"]) == example_plan()["simulation"]["samples"]
+    assert "model rso-drift" in page or "model " in page
+    assert "seed 1" in page
+
+
+def test_results_json_twin_is_exactly_the_api_answer(client: TestClient) -> None:
+    values = example_form()
+    parsed, _ = forms.plan_from_form(values)
+    api = client.post(api_path(), json=parsed.model_dump(mode="json"))
+    assert api.status_code == 200
+    twin = client.post("/assess.json", data=values)
+    assert twin.status_code == 200
+    assert twin.json() == api.json()
+    by_accept = client.post("/assess", data=values, headers={"Accept": "application/json"})
+    assert by_accept.json() == api.json()
+
+
+def test_results_page_draws_what_the_twin_answers(client: TestClient) -> None:
+    values = example_form()
+    answer = client.post("/assess.json", data=values).json()
+    drift = answer.get("drift", answer)
+    figures = figures_of(client.post("/assess", data=values).text)
+    mean = next(t for t in figures["zones"]["data"] if t["meta"]["role"] == "mean_landing")
+    assert mean["x"][0] == pytest.approx(drift["mean_landing"]["east_m"] / 1000, abs=1e-4)
+    assert mean["y"][0] == pytest.approx(drift["mean_landing"]["north_m"] / 1000, abs=1e-4)
+
+
+def test_results_page_carries_its_plan_and_edit_brings_it_back(client: TestClient) -> None:
+    values = example_form()
+    values["site_name"] = "Kept field"
+    page = client.post("/assess", data=values).text
+    plan_json = plan_json_of(page)
+    assert json.loads(plan_json)["site"]["name"] == "Kept field"
+    edit = client.post("/edit", data={"plan_json": plan_json})
+    assert edit.status_code == 200
+    assert 'value="Kept field"' in field_tag(edit.text, "site_name")
+    again = client.post("/assess.json", data={"plan_json": plan_json})
+    assert again.json() == client.post("/assess.json", data=values).json()
+
+
+# --- bad input -------------------------------------------------------------------------
+
+
+def test_bad_value_comes_back_kept_marked_and_explained(client: TestClient) -> None:
+    values = example_form()
+    values.update({"rocket_mass": "eight", "site_name": "My field", "wind_speed_2": "-3"})
+    response = client.post("/assess", data=values)
+    assert response.status_code == 422
+    page = response.text
+    mass = field_tag(page, "rocket_mass")
+    assert 'value="eight"' in mass and 'aria-invalid="true"' in mass and "invalid" in mass
+    assert "not a number" in error_text(page, "rocket_mass")
+    speed = field_tag(page, "wind_speed_2")
+    assert 'value="-3"' in speed and 'aria-invalid="true"' in speed
+    assert "greater than or equal to 0" in error_text(page, "wind_speed_2")
+    # the other fields are as the user left them, and not marked
+    assert 'value="My field"' in field_tag(page, "site_name")
+    assert "aria-invalid" not in field_tag(page, "flight_apogee_ft")
+    assert 'id="error-summary"' in page and "Traceback" not in page
+
+
+@pytest.mark.parametrize(
+    ("changes", "field", "words"),
+    [
+        ({"flight_apogee_ft": ""}, "flight_apogee_ft", "required"),
+        ({"flight_apogee_ft": "24,000"}, "flight_apogee_ft", "without commas"),
+        ({"flight_main_deploy_ft": "30000"}, "flight_main_deploy_ft", "above the apogee"),
+        ({"site_lat": "51.4"}, "site_lon", "missing"),
+        ({"site_lat": "95", "site_lon": "1"}, "site_lat", "less than or equal to 90"),
+        ({"sim_samples": "2.5"}, "sim_samples", "whole number"),
+        ({"main_way": "size", "main_cd": ""}, "main_cd", "missing"),
+        ({"wind_direction_1": ""}, "wind_direction_1", "required"),
+        ({"flight_launch_time": "tomorrow"}, "flight_launch_time", "YYYY-MM-DD"),
+        ({"features_geojson": "{not json"}, "features_geojson", "not valid JSON"),
+    ],
+)
+def test_each_bad_field_is_marked(
+    client: TestClient, changes: dict[str, str], field: str, words: str
+) -> None:
+    values = example_form()
+    values.update(changes)
+    response = client.post("/assess", data=values)
+    assert response.status_code == 422
+    assert 'aria-invalid="true"' in field_tag(response.text, field)
+    assert words in error_text(response.text, field)
+    for name, typed in changes.items():
+        if name != "features_geojson" and not name.endswith("_way"):
+            assert f'value="{html.escape(typed)}"' in field_tag(response.text, name)
+
+
+def test_samples_over_the_server_cap_open_the_simulation_block(client: TestClient) -> None:
+    values = example_form()
+    values["sim_samples"] = str(client.app.state.settings.max_samples + 1)  # type: ignore[attr-defined]
+    response = client.post("/assess", data=values)
+    assert response.status_code == 422
+    assert "limit" in error_text(response.text, "sim_samples")
+    assert "<details open>" in response.text
+
+
+def test_bad_input_twin_names_the_plan_fields(client: TestClient) -> None:
+    values = example_form()
+    values.update({"rocket_mass": "-1", "flight_apogee_ft": "x"})
+    response = client.post("/assess.json", data=values)
+    assert response.status_code == 422
+    fields = {e["field"] for e in response.json()["errors"]}
+    assert fields == {"rocket.dry_mass_kg", "flight.apogee_m_agl"}
+
+
+def test_a_site_named_script_stays_text(client: TestClient) -> None:
+    values = example_form()
+    values["site_name"] = "<script>alert(1)</script>"
+    page = client.post("/assess", data=values).text
+    assert "<script>alert(1)</script>" not in page
+    assert "&lt;script&gt;alert(1)&lt;/script&gt;" in page
+    values["rocket_mass"] = "bad"  # and on the form that comes back
+    again = client.post("/assess", data=values).text
+    assert "<script>alert(1)</script>" not in again
+    assert 'value="&lt;script&gt;alert(1)&lt;/script&gt;"' in again
+
+
+# --- features, map, downloads, assets --------------------------------------------------
+
+LOCAL_FEATURES = {
+    "type": "FeatureCollection",
+    "frame": "local_m",
+    "features": [
+        {
+            "type": "Feature",
+            "properties": {"kind": "dwelling", "name": "Farm"},
+            "geometry": {"type": "Point", "coordinates": [-1500.0, -800.0]},
+        },
+        {
+            "type": "Feature",
+            "properties": {"kind": "road", "name": "B1234", "class": "minor"},
+            "geometry": {"type": "LineString", "coordinates": [[-3000, 500], [1000, -2000]]},
+        },
+    ],
+}
+
+
+def test_site_features_are_drawn_by_kind(client: TestClient) -> None:
+    values = example_form()
+    values["features_geojson"] = json.dumps(LOCAL_FEATURES)
+    response = client.post("/assess", data=values)
+    assert response.status_code == 200, response.text[:2000]
+    zones = figures_of(response.text)["zones"]
+    kinds = {t["meta"].get("kind") for t in zones["data"] if t["meta"]["role"] == "feature"}
+    assert kinds == {"dwelling", "road"}
+    farm = next(t for t in zones["data"] if t["meta"].get("kind") == "dwelling")
+    assert (farm["x"][0], farm["y"][0]) == (-1.5, -0.8)
+
+
+def test_site_features_upload_wins_over_the_text(client: TestClient) -> None:
+    values = example_form()
+    values["features_geojson"] = "{broken"
+    files = {"features_file": ("site.geojson", json.dumps(LOCAL_FEATURES), "application/geo+json")}
+    response = client.post("/assess", data=values, files=files)
+    assert response.status_code == 200
+    assert any(t["meta"]["role"] == "feature" for t in figures_of(response.text)["zones"]["data"])
+
+
+def test_map_view_is_opt_in_and_alone_may_reach_the_tile_host(client: TestClient) -> None:
+    values = example_form()
+    values.update({"site_lat": "51.45", "site_lon": "-2.58"})
+    page = client.post("/assess", data=values)
+    assert page.status_code == 200
+    assert "Load map tiles (needs internet)" in page.text
+    assert "tile.openstreetmap.org" not in page.headers.get("content-security-policy", "")
+    plan_json = plan_json_of(page.text)
+    map_page = client.post("/assess/map", data={"plan_json": plan_json})
+    assert map_page.status_code == 200
+    csp = map_page.headers["content-security-policy"]
+    assert "img-src 'self' data: blob: https://tile.openstreetmap.org" in csp
+    data = json.loads(
+        re.search(
+            r'<script type="application/json" id="map-data">(.*?)</script>', map_page.text, re.S
+        ).group(1)  # type: ignore[union-attr]
+    )
+    assert data["map"]["layout"]["map"]["style"] == "open-street-map"
+    assert data["local"]["layout"]["yaxis"]["scaleanchor"] == "x"
+    landing = next(t for t in data["map"]["data"] if t["meta"]["role"] == "landing")
+    assert all(51.0 < lat < 52.0 for lat in landing["lat"])
+
+
+def test_no_map_button_without_coordinates(client: TestClient) -> None:
+    assert "Load map tiles" not in client.post("/assess", data=example_form()).text
+
+
+def test_plotly_and_styles_are_served_from_the_installed_package(client: TestClient) -> None:
+    js = client.get("/static/vendor/plotly.min.js")
+    assert js.status_code == 200 and "javascript" in js.headers["content-type"]
+    assert len(js.content) > 1_000_000
+    css = client.get("/static/vendor/plotly.css")
+    assert css.status_code == 200 and ".js-plotly-plot .plotly .main-svg" in css.text
+    for asset in ("app.css", "print.css", "form.js", "results.js", "map.js"):
+        assert client.get(f"/static/{asset}").status_code == 200
+    assert client.get("/static/../app/main.py").status_code == 404
+
+
+def test_plan_json_that_is_not_a_plan_is_refused(client: TestClient) -> None:
+    response = client.post("/assess.json", data={"plan_json": '{"rocket": {}}'})
+    assert response.status_code == 422
+    assert {"rocket.dry_mass_kg", "flight"} <= {e["field"] for e in response.json()["errors"]}
