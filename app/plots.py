@@ -377,8 +377,8 @@ def map_figure(
     ]
     mean = drift.get("mean_landing") or {}
     if "east_m" in mean:
-        east, north = float(mean["east_m"]), float(mean["north_m"])
-        specials.append((east, north, "Mean landing point", "#d100d1", 14))
+        mean_e, mean_n = float(mean["east_m"]), float(mean["north_m"])
+        specials.append((mean_e, mean_n, "Mean landing point", "#d100d1", 14))
     specials.append((0.0, 0.0, "Launch site", "#000000", 10))
     for east_m, north_m, name, colour, size in specials:
         lon, lat = to_lonlat(np.array([east_m]), np.array([north_m]))
