@@ -8,14 +8,22 @@ NaN and infinities.
 
 from __future__ import annotations
 
-from datetime import datetime
+from datetime import UTC, datetime
 from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import AfterValidator, BaseModel, ConfigDict, Field, model_validator
+
+
+def _utc_if_naive(value: datetime) -> datetime:
+    # The planner works in UTC (F214, FB, soundings and the forecast are all UTC): a time
+    # without an offset is UTC. Without this, a naive valid_from against an aware valid_to
+    # (or launch time) would fail to compare: a 500 instead of an answer.
+    return value.replace(tzinfo=UTC) if value.tzinfo is None else value
+
 
 # JSON has no datetime type: a launch time arrives as an ISO 8601 string, so datetimes are
 # the one place where strict mode is relaxed.
-IsoDatetime = Annotated[datetime, Field(strict=False)]
+IsoDatetime = Annotated[datetime, Field(strict=False), AfterValidator(_utc_if_naive)]
 
 
 class StrictModel(BaseModel):

@@ -136,3 +136,16 @@ def test_window_page(mocked: TestClient, site_plan: dict[str, Any]) -> None:
     assert len(figures["window_zones"]["data"]) == 24 + 2  # 24 green outlines, path, site
     bad = mocked.post("/window", data={**form, "date": ""})
     assert bad.status_code == 422 and "give the day of the launch" in bad.text
+
+
+def test_times_without_an_offset_are_utc(client: TestClient, plan: dict[str, Any]) -> None:
+    wind = {**plan["wind"], "valid_from": "2026-06-13T09:00:00", "valid_to": "2026-06-13T15:00Z"}
+    hours = [{"time": "2026-06-13T12:00:00", "wind": wind}]
+    response = client.post("/api/v1/window", json={**plan, "hours": hours})
+    assert response.status_code == 200, response.text  # was a 500: naive vs aware compare
+    [hour] = response.json()["hours"]
+    assert hour["time"] == "2026-06-13T12:00:00Z"
+    assert hour["wind_valid_from"] == "2026-06-13T09:00:00Z"
+    assert not any(
+        f["rule"] == "information" and f["severity"] == "no_go" for f in hour["findings"]
+    )
