@@ -77,7 +77,7 @@ def parse(
         raise text_error(None, f"empty: expected {EXPECTED}")
     header_no, header_line = lines[0]
     delimiter = max((",", ";", "\t"), key=header_line.count)
-    header = next(csv.reader([header_line], delimiter=delimiter))
+    header = _cells(header_no, header_line, delimiter)
     columns, units = _read_header(header_no, header)
     alt_unit = _agree(header_no, "altitude", units.get("altitude"), altitude_unit, _ALTITUDE_UNITS)
     spd_unit = _agree(header_no, "speed", units.get("speed"), speed_unit, _SPEED_UNITS)
@@ -92,7 +92,7 @@ def parse(
     sigma_unit = _SPEED_UNITS[units["sigma"]] if units.get("sigma") else spd_unit
     rows: list[RawLevel] = []
     for line_no, line in lines[1:]:
-        cells = [c.strip() for c in next(csv.reader([line], delimiter=delimiter))]
+        cells = [c.strip() for c in _cells(line_no, line, delimiter)]
         if len(cells) != len(header):
             raise text_error(
                 line_no,
@@ -111,6 +111,13 @@ def parse(
         source=f"CSV wind profile, {len(rows)} levels",
         station=station,
     )
+
+
+def _cells(line_no: int, line: str, delimiter: str) -> list[str]:
+    try:
+        return next(csv.reader([line], delimiter=delimiter, strict=True), [])
+    except csv.Error as exc:
+        raise text_error(line_no, f"not CSV: {exc}") from exc
 
 
 def _read_header(line_no: int, header: list[str]) -> tuple[dict[str, int], dict[str, str]]:

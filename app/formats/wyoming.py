@@ -19,9 +19,8 @@ from __future__ import annotations
 
 import csv
 import html
-import io
 import re
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from datetime import UTC, datetime, timedelta
 
 from app.formats.wind_common import RawLevel, build_wind, numbered_lines, text_error
@@ -68,8 +67,12 @@ def parse_csv(text: str, *, station: str | None = None) -> Wind:
     lines = text.splitlines()
     if not lines:
         raise text_error(None, "empty: expected a Wyoming TEXT:CSV header line")
-    reader = csv.reader(io.StringIO(text))
-    header = [h.strip().lower() for h in next(reader)]
+    # one list item a line (splitlines knows every line end), so line numbers stay true
+    reader = csv.reader(lines, strict=True)
+    try:
+        header = [h.strip().lower() for h in next(reader)]
+    except csv.Error as exc:
+        raise text_error(1, f"not CSV: {exc}") from exc
     height = _find_column(header, ("geopotential height",), "geopotential height_m")
     direction = _find_column(header, ("wind direction",), "wind direction_degree")
     speed = _find_column(header, ("wind speed",), "wind speed_m/s")
@@ -81,8 +84,8 @@ def parse_csv(text: str, *, station: str | None = None) -> Wind:
     skipped = 0
     observed: datetime | None = None
     where: str | None = None
-    for line_no, cells in enumerate(reader, start=2):
-        cells = [c.strip() for c in cells]
+    for line_no, raw_cells in enumerate(_rows(reader), start=2):
+        cells = [c.strip() for c in raw_cells]
         if not any(cells):
             continue
         if len(cells) < len(header):
@@ -110,6 +113,18 @@ def parse_csv(text: str, *, station: str | None = None) -> Wind:
     if skipped:
         notes.append(f"{skipped} levels without a wind skipped")
     return _finish(rows, "Wyoming sounding TEXT:CSV", station or where, observed, speed_unit, notes)
+
+
+def _rows(reader: Iterator[list[str]]) -> Iterator[list[str]]:
+    line_no = 1
+    while True:
+        line_no += 1
+        try:
+            yield next(reader)
+        except StopIteration:
+            return
+        except csv.Error as exc:
+            raise text_error(line_no, f"not CSV: {exc}") from exc
 
 
 def _heading_time(heading: re.Match[str]) -> datetime:

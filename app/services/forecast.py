@@ -17,6 +17,7 @@ The field laptop is often offline: a connection error, a timeout or a 5xx raises
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from datetime import UTC, date, datetime, timedelta
 from typing import Any
@@ -178,7 +179,14 @@ def _levels_at(
         series = hourly.get(name)
         if not isinstance(series, list) or i >= len(series) or series[i] is None:
             return None
-        return float(series[i])
+        raw = series[i]
+        if isinstance(raw, bool) or not isinstance(raw, int | float):
+            raise ServiceUnavailable(
+                f"the forecast answer has {raw!r} for {name} at hour {i}, not a number; "
+                f"{MANUAL_PATHS}"
+            )
+        number = float(raw)
+        return number if math.isfinite(number) else None  # NaN (json allows it) as a null
 
     rows: list[RawLevel] = []
     speed, direction = value("wind_speed_10m"), value("wind_direction_10m")

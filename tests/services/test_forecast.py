@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 from datetime import UTC, date, datetime, timedelta
 
 import httpx
@@ -144,3 +145,22 @@ def test_isa_levels() -> None:
     assert forecast.isa_height_m(500) == pytest.approx(5_574, abs=5)  # ISA table: 5,574 m
     assert forecast.levels_for(None) == list(forecast.PRESSURE_LEVELS_HPA)
     assert forecast.levels_for(100) == [1000]
+
+
+def test_a_non_number_in_the_answer_is_the_services_fault() -> None:
+    def odd(request: httpx.Request) -> httpx.Response:
+        data = openmeteo_mock.recorded()
+        data["hourly"]["wind_speed_500hPa"][3] = "fast"
+        return httpx.Response(200, json=data)
+
+    with pytest.raises(ServiceUnavailable, match="'fast' for wind_speed_500hPa at hour 3"):
+        _fetch(transport=httpx.MockTransport(odd))
+
+
+def test_nan_is_taken_as_a_null() -> None:
+    def nan(request: httpx.Request) -> httpx.Response:
+        text = json.dumps(openmeteo_mock.recorded()).replace("10.8,", "NaN,", 1)
+        return httpx.Response(200, text=text, headers={"content-type": "application/json"})
+
+    hours = _fetch(transport=httpx.MockTransport(nan))
+    assert len(hours[14].wind.levels) == len(hours[13].wind.levels) - 1  # 14Z 10 m wind gone
