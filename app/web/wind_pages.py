@@ -25,6 +25,7 @@ from app.schemas.window import WindowAnswer
 from app.services import wind as wind_service
 from app.services import window as window_service
 from app.web.api.wind import ForecastAnswer, forecast_transport
+from app.web.api.window import assess_hours
 from app.web.auth import check_page_write, render_form_page
 from app.web.deps import RunnerDep, SettingsDep, check_sample_cap
 from app.web.errors import field_errors_from_pydantic
@@ -286,10 +287,7 @@ async def window_form(request: Request, settings: SettingsDep, runner: RunnerDep
         else:
             hours = await _forecast_hours(request, plan, _date(form, "date"), settings)
         window_service.check_hours(hours)
-        results = [
-            await runner.run(window_service.assess_hour, plan, when, wind) for when, wind in hours
-        ]
-        answer = window_service.combine(plan, results)
+        answer = window_service.combine(plan, await assess_hours(runner, plan, hours))
     except PlanError as exc:
         return _page(request, "wind_window.html", {"window": None}, echo, exc.errors)
     except ServiceUnavailable as exc:

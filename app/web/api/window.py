@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import asyncio
 from datetime import datetime
 
 import httpx
@@ -11,10 +12,11 @@ from starlette.concurrency import run_in_threadpool
 from app.config import Settings
 from app.errors import PlanError
 from app.schemas.plan import Plan, Wind
-from app.schemas.window import WindowAnswer, WindowRequest
+from app.schemas.window import WindowAnswer, WindowHour, WindowRequest
 from app.services import window as service
 from app.web.api.wind import TransportDep
 from app.web.deps import RunnerDep, SettingsDep, check_sample_cap
+from app.web.runner import SimulationRunner
 
 router = APIRouter(prefix="/api/v1", tags=["window"])
 
@@ -30,10 +32,21 @@ async def launch_window(
     check_sample_cap(plan, settings)
     hours = await window_hours(body, plan, settings, transport)
     service.check_hours(hours)
-    # One runner job per hour: each stays inside the request timeout, and other users'
-    # runs interleave with a long window instead of waiting behind it.
-    results = [await runner.run(service.assess_hour, plan, when, wind) for when, wind in hours]
-    return service.combine(plan, results)
+    return service.combine(plan, await assess_hours(runner, plan, hours))
+
+
+async def assess_hours(
+    runner: SimulationRunner, plan: Plan, hours: list[tuple[datetime, Wind]]
+) -> list[WindowHour]:
+    """One runner job per hour, as many at once as the runner has workers: each job stays
+    inside the request timeout, and other users' runs interleave with a long window."""
+    slots = asyncio.Semaphore(max(1, runner.workers))
+
+    async def one(when: datetime, wind: Wind) -> WindowHour:
+        async with slots:
+            return await runner.run(service.assess_hour, plan, when, wind)
+
+    return list(await asyncio.gather(*(one(when, wind) for when, wind in hours)))
 
 
 async def window_hours(
