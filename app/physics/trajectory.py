@@ -42,6 +42,7 @@ BoolArray = npt.NDArray[np.bool_]
 
 DEFAULT_STEP_S = 0.05
 DEFAULT_COAST_STEP_S = 0.2
+LIFTOFF_NODE_S = 1e-4
 
 
 def _array(values: npt.ArrayLike, name: str) -> FloatArray:
@@ -323,14 +324,25 @@ def _hermite(
 def _impact_fraction(
     z0: FloatArray, vz0: FloatArray, z1: FloatArray, vz1: FloatArray, dt: float
 ) -> FloatArray:
-    """Where in the step (0-1) the Hermite height reaches 0, by bisection (z0 >= 0 > z1)."""
+    """Where in the step (0-1) the Hermite height reaches 0 (z0 >= 0 > z1).
+
+    Safeguarded Newton: start from the chord, keep a bracket, bisect when a Newton step
+    leaves it. Only the angles that need it are passed (a handful per step).
+    """
     low, high = np.zeros_like(z0), np.ones_like(z0)
-    for _ in range(50):
-        mid = 0.5 * (low + high)
-        above = _hermite(z0, vz0, z1, vz1, dt, mid) >= 0.0
-        low = np.where(above, mid, low)
-        high = np.where(above, high, mid)
-    result: FloatArray = 0.5 * (low + high)
+    tau = np.clip(z0 / np.where(z0 > z1, z0 - z1, 1.0), 0.0, 1.0)
+    for _ in range(12):
+        t2 = tau * tau
+        f = _hermite(z0, vz0, z1, vz1, dt, tau)
+        df = (6 * t2 - 6 * tau) * (z0 - z1) + (
+            (3 * t2 - 4 * tau + 1) * vz0 + (3 * t2 - 2 * tau) * vz1
+        ) * dt
+        low = np.where(f >= 0.0, tau, low)
+        high = np.where(f < 0.0, tau, high)
+        newton = tau - f / np.where(df != 0.0, df, -1.0)
+        inside = (newton > low) & (newton < high)
+        tau = np.where(inside, newton, 0.5 * (low + high))
+    result: FloatArray = tau
     return result
 
 
@@ -427,14 +439,15 @@ def _split_at_rail_exit(
     """
     rail_m = model.rail_length_m
     d = model.rail_dir
-    frac = _impact_fraction(
-        rail_m - _along(model, state),
-        -(state[3:] * d).sum(axis=0),
-        rail_m - _along(model, new),
-        -(new[3:] * d).sum(axis=0),
+    frac = np.ones(leaving.size)
+    frac[leaving] = _impact_fraction(
+        rail_m - _along(model, state)[leaving],
+        -(state[3:] * d).sum(axis=0)[leaving],
+        rail_m - _along(model, new)[leaving],
+        -(new[3:] * d).sum(axis=0)[leaving],
         dt,
     )
-    dt1 = np.where(leaving, frac * dt, dt)
+    dt1 = frac * dt
     at_exit = _rk4(model, t, state, dt1, leaving)
     exit_speed = np.sqrt((at_exit[3:] ** 2).sum(axis=0))
     rest = _rk4(model, t + dt1, at_exit, dt - dt1, np.zeros_like(leaving))
@@ -476,7 +489,10 @@ def _burn_steps(thrust: ThrustCurve | None, step_s: float, extra_nodes: FloatArr
     interval cut into steps <= ``step_s``."""
     if thrust is None:
         return np.zeros(0)
-    nodes = np.unique(np.concatenate((thrust.time_s, extra_nodes[np.isfinite(extra_nodes)])))
+    # Liftoff nodes rounded to 0.1 ms: a kink straddled by a step that short costs
+    # nothing measurable, and 61 angles then add a handful of nodes, not 61.
+    extra = np.round(extra_nodes[np.isfinite(extra_nodes)] / LIFTOFF_NODE_S) * LIFTOFF_NODE_S
+    nodes = np.unique(np.concatenate((thrust.time_s, extra)))
     intervals = np.diff(nodes)
     intervals = intervals[intervals > 1e-12]
     counts = np.ceil(intervals / step_s - 1e-9).astype(int)
@@ -553,7 +569,10 @@ def _integrate(
 
         landing = active & (new[2] < 0.0) & (state[2] >= 0.0)
         if np.any(landing):
-            frac = _impact_fraction(state[2], state[5], new[2], new[5], dt)
+            frac = np.zeros(n)
+            frac[landing] = _impact_fraction(
+                state[2, landing], state[5, landing], new[2, landing], new[5, landing], dt
+            )
             impact_e = np.where(
                 landing, _hermite(state[0], state[3], new[0], new[3], dt, frac), impact_e
             )

@@ -435,24 +435,31 @@ def _run_numeric(
             above = [a for a in curve_angles if a > limit.angle_deg]
             lo, hi = max(below), min(above)
             bracket = list(np.linspace(lo, hi, REFINE_ANGLES))
-    refine = num.fly(extra + bracket) if extra or bracket else None
+    # One more flight holds the step check (the flight's angle with both steps halved),
+    # the weathercocked angle and the angles refining the inverse answer's bracket.
+    second = num.fly(
+        [theta, *extra, *bracket],
+        step_s=DEFAULT_STEP_S / 2,
+        coast_step_s=DEFAULT_COAST_STEP_S / 2,
+    )
+    skip = 1 + len(extra)
+    refine = second if bracket else None
 
     wc_range = None
-    if wc_angle is not None and refine is not None:
-        wc_range = float(refine.range_m[0])
+    if wc_angle is not None:
+        wc_range = float(second.range_m[1])
     max_angle = max_wind = None
     if limit is not None and dwelling is not None:
         max_angle, max_wind = _numeric_limits(
-            limit, refine, len(extra), main, curve_idx, dwelling, warnings
+            limit, refine, skip, main, curve_idx, dwelling, warnings
         )
         methods["max_launch_angle_deg"] = "inverse of the numeric range-vs-angle curve"
         methods["max_surface_wind_ms"] = "v_rail tan(theta_max), v_rail numeric at theta_max"
 
-    check = num.fly([theta], step_s=DEFAULT_STEP_S / 2, coast_step_s=DEFAULT_COAST_STEP_S / 2)
     step_error = float(
         np.hypot(
-            check.impact_east_m[0] - main.impact_east_m[i],
-            check.impact_north_m[0] - main.impact_north_m[i],
+            second.impact_east_m[0] - main.impact_east_m[i],
+            second.impact_north_m[0] - main.impact_north_m[i],
         )
     )
     if step_error > 1e-3 * max(float(main.range_m[i]), 1.0):

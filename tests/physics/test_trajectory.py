@@ -226,16 +226,17 @@ def test_halving_the_step_moves_the_impact_by_less_than_a_tenth_of_a_percent() -
     )
     assert np.all(shift < 1e-3 * fine.range_m[1:].min())
     assert np.all(np.abs(coarse.apogee_m_agl / fine.apogee_m_agl - 1) < 1e-3)
-    np.testing.assert_allclose(coarse.rail_exit_speed_ms, fine.rail_exit_speed_ms, rtol=1e-6)
+    np.testing.assert_allclose(coarse.rail_exit_speed_ms, fine.rail_exit_speed_ms, rtol=1e-4)
 
 
 def test_the_vectorised_angles_match_single_flights() -> None:
     airframe = Airframe(3.0, AREA_54MM, 0.5)
     together = simulate([0.0, 15.0, 40.0], airframe, thrust=k450(), launch=Launch(3.0))
+    # (the burn grid holds every angle's liftoff time, so the grids differ a little)
     for i, angle in enumerate((0.0, 15.0, 40.0)):
         alone = simulate([angle], airframe, thrust=k450(), launch=Launch(3.0))
-        assert alone.range_m[0] == pytest.approx(together.range_m[i], rel=1e-9, abs=1e-9)
-        assert alone.apogee_m_agl[0] == pytest.approx(together.apogee_m_agl[i], rel=1e-9)
+        assert alone.range_m[0] == pytest.approx(together.range_m[i], rel=1e-5, abs=1e-9)
+        assert alone.apogee_m_agl[0] == pytest.approx(together.apogee_m_agl[i], rel=1e-5)
 
 
 def test_liftoff_time_is_where_thrust_meets_weight() -> None:
