@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from datetime import date as Date
 from datetime import datetime
-from typing import Annotated, Literal
+from typing import Annotated, Any, Literal
 
 import httpx
 from fastapi import APIRouter, Depends, File, Form, Request, UploadFile
@@ -50,6 +50,24 @@ class ForecastHourOut(StrictModel):
 
 class ForecastAnswer(StrictModel):
     hours: list[ForecastHourOut]
+
+
+class ErrorItem(StrictModel):
+    field: str
+    message: str
+
+
+class ErrorBody(StrictModel):
+    errors: list[ErrorItem]
+
+
+UNREACHABLE: dict[int | str, dict[str, Any]] = {
+    503: {
+        "model": ErrorBody,
+        "description": "the forecast service cannot be reached (offline, timeout, 5xx); "
+        "the manual paths still work",
+    }
+}
 
 
 def forecast_transport(request: Request) -> httpx.BaseTransport | None:
@@ -113,7 +131,7 @@ async def read_upload(file: UploadFile, max_bytes: int) -> str:
     raise PlanError.single("file", "not a text file (expected F214, FB, Wyoming or CSV text)")
 
 
-@router.post("/wind/forecast", response_model=ForecastAnswer)
+@router.post("/wind/forecast", response_model=ForecastAnswer, responses=UNREACHABLE)
 def fetch_forecast(
     body: ForecastRequest, settings: SettingsDep, transport: TransportDep
 ) -> ForecastAnswer:

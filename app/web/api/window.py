@@ -14,14 +14,14 @@ from app.errors import PlanError
 from app.schemas.plan import Plan, Wind
 from app.schemas.window import WindowAnswer, WindowHour, WindowRequest
 from app.services import window as service
-from app.web.api.wind import TransportDep
+from app.web.api.wind import UNREACHABLE, TransportDep
 from app.web.deps import RunnerDep, SettingsDep, check_sample_cap
 from app.web.runner import SimulationRunner
 
 router = APIRouter(prefix="/api/v1", tags=["window"])
 
 
-@router.post("/window", response_model=WindowAnswer)
+@router.post("/window", response_model=WindowAnswer, responses=UNREACHABLE)
 async def launch_window(
     body: WindowRequest, settings: SettingsDep, runner: RunnerDep, transport: TransportDep
 ) -> WindowAnswer:
