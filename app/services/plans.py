@@ -269,11 +269,18 @@ def export_plan(store: Store, plan_id: str) -> dict[str, Any]:
     return body
 
 
+def _no_constant(name: str) -> Any:
+    # Python's json reads NaN and Infinity; JSON (and our answers) have no such numbers.
+    raise ValueError(f"{name} is not a JSON number")
+
+
 def parse_export(raw: bytes) -> ImportedPlan:
     """Check an export document completely; raise PlanError saying what is wrong."""
     try:
-        data = json.loads(raw)
-    except (UnicodeDecodeError, json.JSONDecodeError) as exc:
+        data = json.loads(raw, parse_constant=_no_constant)
+    except ValueError as exc:
+        if not isinstance(exc, UnicodeDecodeError | json.JSONDecodeError):
+            raise PlanError.single("body", f"{exc}: damaged file?") from exc
         where = (
             f" at line {exc.lineno} column {exc.colno}"
             if isinstance(exc, json.JSONDecodeError)

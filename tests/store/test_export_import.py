@@ -100,6 +100,15 @@ def _bad_documents(doc: dict[str, Any]) -> list[tuple[str, bytes, str]]:
         ("another program's file", json.dumps({**doc, "format": "x"}).encode(), "format"),
         ("a newer version", json.dumps({**doc, "format_version": 2}).encode(), "format_version"),
     ]
+    nan = json.loads(raw)
+    nan["assessments"][0]["answer"]["zones"]["green"]["radius_m"] = float("nan")
+    cases.append(
+        (
+            "NaN, which JSON does not have",
+            json.dumps(nan).encode(),
+            "assessments.0.answer.zones.green.radius_m",
+        )
+    )
     edited = json.loads(raw)
     edited["decisions"][0]["status"] = "no_go"
     cases.append(("edited without its checksum", json.dumps(edited).encode(), "checksum"))
@@ -178,3 +187,14 @@ def test_an_uploaded_motor_travels_with_the_export(
     with TestClient(create_app(make_settings(db_path=tmp_path / "club.sqlite3"))) as club:
         assert _import(club, exported.content).status_code == 201
         assert _store(club).get_motor(motor_id) == eng
+
+
+def test_nan_is_refused_by_the_import_itself() -> None:
+    """The page's multipart upload has no JSON body guard in front: parse_export refuses."""
+    from app.errors import PlanError
+    from app.services.plans import parse_export
+
+    with pytest.raises(PlanError) as caught:
+        parse_export(b'{"format": NaN}')
+    assert caught.value.errors[0].field == "body"
+    assert "NaN" in caught.value.errors[0].message
