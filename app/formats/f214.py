@@ -1,8 +1,9 @@
 """F214 (Met Office upper wind and temperature chart) as the user pastes it.
 
 One forecast box is rows of ``altitude | direction | speed | temperature``: altitude in
-thousands of ft (24, 18, 10, 05, 02, 01), direction in degrees true the wind blows from,
-speed in knots, temperature in degC (``-33``, ``+05`` or ``M33``; may be left out).
+thousands of ft (24, 18, 10, 05, 02, 01) or as a flight level (FL240), direction in degrees
+true the wind blows from, speed in knots, temperature in degC (``-33``, ``+05`` or ``M33``;
+may be left out).
 Separators may be ``|``, spaces, tabs, commas or semicolons, and ``050/25`` is read as
 direction / speed. ``VRB`` as the direction sets the variable flag and takes the direction
 of the nearest level (MODEL.md section 4). A line ``VALID 09-15 UTC`` (with a date such as
@@ -43,6 +44,7 @@ _MONTHS = {
 _DATE_NAMED = re.compile(r"\b(\d{1,2})\s+([A-Za-z]{3})[A-Za-z]*\.?\s+(\d{4})\b")
 _DATE_ISO = re.compile(r"\b(\d{4})-(\d{2})-(\d{2})\b")
 _DATE_UK = re.compile(r"\b(\d{1,2})/(\d{1,2})/(\d{4})\b")
+_FLIGHT_LEVEL = re.compile(r"^FL\d", re.IGNORECASE)
 _NUMBER = re.compile(r"^[+-]?\d+(?:\.\d+)?$")
 _TEMPERATURE = re.compile(r"^(?:([+-]|M|PS|P)?)(\d+(?:\.\d+)?)$", re.IGNORECASE)
 
@@ -66,7 +68,7 @@ def parse(text: str, *, station: str | None = None, reference_date: date | None 
                 int(valid.group(4) or 0),
             )
             continue
-        if not (stripped[0].isdigit() or stripped[0] in "+-."):
+        if not (stripped[0].isdigit() or stripped[0] in "+-." or _FLIGHT_LEVEL.match(stripped)):
             continue  # a title, a column header or the forecast point's name
         rows.append(_parse_row(line_no, stripped))
     if not rows:
@@ -99,6 +101,8 @@ def _parse_row(line_no: int, line: str) -> RawLevel:
             f"expected {EXPECTED_ROW}, 3 or 4 fields; found {len(fields)}: {line!r}",
         )
     alt_s, dir_s, speed_s = fields[:3]
+    if alt_s.upper().startswith("FL") and _NUMBER.match(alt_s[2:]):
+        alt_s = f"{float(alt_s[2:]) / 10:g}"  # FL240 is 24 thousand ft (MODEL.md section 1)
     if not _NUMBER.match(alt_s):
         raise text_error(line_no, f"altitude: expected thousands of ft (e.g. 24), got {alt_s!r}")
     altitude_kft = float(alt_s)

@@ -104,3 +104,8 @@ def test_bad_text_names_the_line_and_what_was_expected(text: str, expected: str)
     [error] = info.value.errors
     assert error.field == "text"
     assert expected in error.message
+
+
+def test_flight_levels() -> None:
+    wind = f214.parse("FL240 | 270 | 45 | -37\nfl050 | 240 | 18 | +02\n")
+    assert [lv.altitude for lv in wind.levels] == [24_000, 5_000]
