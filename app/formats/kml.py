@@ -79,13 +79,14 @@ def _geometry(parent: ET.Element, geometry: BaseGeometry) -> None:
 def _style(document: ET.Element, style_id: str, rgb: str) -> None:
     style = _sub(document, "Style")
     style.set("id", style_id)
+    # KML 2.2 fixes the order of a Style's children: IconStyle, LabelStyle, LineStyle, PolyStyle.
+    icon = _sub(style, "IconStyle")
+    _sub(icon, "color", kml_colour(rgb, LINE_ALPHA))
     line = _sub(style, "LineStyle")
     _sub(line, "color", kml_colour(rgb, LINE_ALPHA))
     _sub(line, "width", "2")
     poly = _sub(style, "PolyStyle")
     _sub(poly, "color", kml_colour(rgb, FILL_ALPHA))
-    icon = _sub(style, "IconStyle")
-    _sub(icon, "color", kml_colour(rgb, LINE_ALPHA))
 
 
 def _placemark(
