@@ -10,6 +10,7 @@ Units are the field's: distances in km, altitudes in ft, wind in kt, descent spe
 
 from __future__ import annotations
 
+import copy
 import math
 from collections.abc import Mapping, Sequence
 from typing import Any
@@ -287,10 +288,36 @@ def zones_figure(
         "Zones around the launch site",
         xaxis=_axis("km east of the launch site", constrain="domain"),
         yaxis=_axis("km north of the launch site", scaleanchor="x", scaleratio=1),
-        legend={"orientation": "v", "x": 1.02, "y": 1, "xanchor": "left"},
+        legend={"orientation": "h", "x": 0, "y": -0.2, "yanchor": "top"},
         margin={"l": 70, "r": 10, "t": 50, "b": 60},
     )
     return {"data": traces, "layout": layout, "config": CONFIG}
+
+
+CLOSE_UP_ROLES = ("landing", "mean_landing", "apogee", "site")
+
+
+def landing_close_up(zones_fig: Figure, pad: float = 0.15) -> Figure:
+    """The zones figure zoomed to where the rocket comes down (scatter, green zone, site).
+
+    Same traces (so the same colours and legend), axes ranged to the landing area with a
+    margin; scaling stays equal.
+    """
+    keep = [
+        t
+        for t in zones_fig["data"]
+        if t["meta"]["role"] in CLOSE_UP_ROLES or t["meta"].get("zone") == "green"
+    ]
+    xs = np.array([v for t in keep for v in t["x"] if v is not None], dtype=np.float64)
+    ys = np.array([v for t in keep for v in t["y"] if v is not None], dtype=np.float64)
+    span = max(float(np.ptp(xs)), float(np.ptp(ys)), 0.2) * (1 + 2 * pad)
+    cx, cy = (xs.min() + xs.max()) / 2, (ys.min() + ys.max()) / 2
+    layout = copy.deepcopy(zones_fig["layout"])
+    layout["title"]["text"] = "Landing area (close-up)"
+    layout["xaxis"]["range"] = [round(cx - span / 2, 4), round(cx + span / 2, 4)]
+    layout["yaxis"]["range"] = [round(cy - span / 2, 4), round(cy + span / 2, 4)]
+    layout["showlegend"] = False
+    return {"data": zones_fig["data"], "layout": layout, "config": CONFIG}
 
 
 def _marker(

@@ -17,16 +17,30 @@
   });
 
   // Print: draw at the A4 width of the print stylesheet, then give the screen size back.
-  var printWidth = 680;
+  // 88 mm x 75 mm (92 mm for the zones) at 96 px per inch, as in print.css.
+  var printWidth = 330;
   function forPrint() {
     drawn.forEach(function (el) {
       var tall = el.classList.contains("zones");
-      Plotly.relayout(el, { width: printWidth, height: tall ? 600 : 400 });
+      var update = {
+        width: printWidth, height: tall ? 345 : 280, "font.size": 10, "title.font.size": 12
+      };
+      if (el.id === "plot-zones") {
+        update.width = 675;
+        update.height = 375;
+        update.legend = { orientation: "v", x: 1.02, y: 1, xanchor: "left", yanchor: "top" };
+      }
+      Plotly.relayout(el, update);
     });
   }
   function forScreen() {
     drawn.forEach(function (el) {
-      Plotly.relayout(el, { width: null, height: null, autosize: true });
+      var fig = figures[el.getAttribute("data-figure")];
+      Plotly.relayout(el, {
+        width: null, height: null, autosize: true,
+        "font.size": fig.layout.font.size, "title.font.size": fig.layout.title.font.size,
+        legend: fig.layout.legend
+      });
     });
   }
   window.addEventListener("beforeprint", forPrint);

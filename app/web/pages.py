@@ -151,8 +151,12 @@ def plan_from_json_text(text: str) -> Plan:
         raise PlanError(field_errors_from_pydantic(exc.errors())) from exc
 
 
-def _error_page(request: Request, status_code: int, title: str, message: str) -> HTMLResponse:
-    context = {"title": title, "message": message, "status_code": status_code}
+def _error_page(
+    request: Request, status_code: int, title: str, message: str | list[FieldError]
+) -> HTMLResponse:
+    errors = message if isinstance(message, list) else []
+    text = "The request cannot be answered:" if errors else message
+    context = {"title": title, "message": text, "errors": errors, "status_code": status_code}
     return render(request, "error.html", context, status_code)
 
 
@@ -210,7 +214,10 @@ async def _plan_from_hidden_field(request: Request) -> Plan:
 @router.post("/edit", response_class=HTMLResponse, include_in_schema=False)
 async def edit_page(request: Request) -> Response:
     """The form refilled from the plan of a results page."""
-    plan = await _plan_from_hidden_field(request)
+    try:
+        plan = await _plan_from_hidden_field(request)
+    except PlanError as exc:
+        return _error_page(request, 422, "No plan to edit", exc.errors)
     return _form_page(request, forms.form_from_plan(plan.model_dump(mode="json")))
 
 
@@ -220,9 +227,12 @@ async def zones_file(
 ) -> Response:
     if fmt not in ("geojson", "kml"):
         raise PlanError.single("format", "geojson or kml")
-    plan = await _plan_from_hidden_field(request)
-    check_sample_cap(plan, settings)
-    body, media_type = await runner.run(zones_download, plan, fmt)
+    try:
+        plan = await _plan_from_hidden_field(request)
+        check_sample_cap(plan, settings)
+        body, media_type = await runner.run(zones_download, plan, fmt)
+    except PlanError as exc:
+        return _error_page(request, 422, f"No zones file ({fmt})", exc.errors)
     name = f"zones.{fmt}"
     return Response(
         body,
@@ -233,8 +243,11 @@ async def zones_file(
 
 @router.post("/assess/map", response_class=HTMLResponse, include_in_schema=False)
 async def map_page(request: Request, settings: SettingsDep, runner: RunnerDep) -> Response:
-    plan = await _plan_from_hidden_field(request)
-    results = await _results(request, plan, settings, runner)
+    try:
+        plan = await _plan_from_hidden_field(request)
+        results = await _results(request, plan, settings, runner)
+    except PlanError as exc:
+        return _error_page(request, 422, "No map", exc.errors)
     context = results.context()
     context["map_mode"] = True
     response = render(request, "map.html", context, 200)

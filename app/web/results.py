@@ -70,8 +70,9 @@ class Results:
     @property
     def warnings(self) -> list[str]:
         """The answer's warnings and the drift's, each once, in order."""
-        every = list(self.answer.get("warnings") or []) + list(self.drift.get("warnings") or [])
-        return list(dict.fromkeys(every))
+        # An assess answer repeats the drift's warnings in its own list (prefixed "drift:").
+        every = self.answer.get("warnings") if self.kind == "assess" else None
+        return list(dict.fromkeys(every if every is not None else self.drift.get("warnings") or []))
 
     def context(self) -> dict[str, Any]:
         decision = self.answer.get("decision")
@@ -128,8 +129,7 @@ def zone_size(zone: dict[str, Any] | None) -> str:
     if "semi_major_m" in ellipse:
         major_km = float(ellipse["semi_major_m"]) / 1000
         minor_km = float(ellipse["semi_minor_m"]) / 1000
-        axis = float(ellipse["major_axis_bearing_deg"])
-        return f"{major_km:.2f} x {minor_km:.2f} km semi-axes, axis {axis:03.0f} deg"
+        return f"{major_km:.2f} × {minor_km:.2f} km"
     return "–"
 
 
@@ -153,11 +153,10 @@ def _offset(plan: Plan) -> tuple[float, float]:
 
 def figures_for(plan: Plan, answer: dict[str, Any]) -> dict[str, plots.Figure]:
     drift = dict(plots.drift_of(answer))
-    figures: dict[str, plots.Figure] = {
-        "zones": plots.zones_figure(
-            answer, apogee_offset_m=_offset(plan), features_local=features_local(plan)
-        )
-    }
+    zones = plots.zones_figure(
+        answer, apogee_offset_m=_offset(plan), features_local=features_local(plan)
+    )
+    figures: dict[str, plots.Figure] = {"zones": zones, "landing": plots.landing_close_up(zones)}
     wind = wind_figures(plan, drift)
     if wind is not None:
         figures["wind_speed"], figures["wind_heading"] = wind

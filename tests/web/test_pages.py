@@ -391,3 +391,32 @@ def test_plan_json_that_is_not_a_plan_is_refused(client: TestClient) -> None:
     response = client.post("/assess.json", data={"plan_json": '{"rocket": {}}'})
     assert response.status_code == 422
     assert {"rocket.dry_mass_kg", "flight"} <= {e["field"] for e in response.json()["errors"]}
+
+
+def test_zone_downloads_are_the_api_files(client: TestClient) -> None:
+    plan = example_plan()
+    plan["site"].update({"lat": 51.45, "lon": -2.58})
+    form = {"plan_json": json.dumps(plan)}
+    for fmt in ("geojson", "kml"):
+        page = client.post(f"/assess/zones.{fmt}", data=form)
+        api = client.post(f"/api/v1/assess/zones.{fmt}", json=plan)
+        assert page.status_code == api.status_code == 200
+        assert page.text == api.text
+        assert f'filename="zones.{fmt}"' in page.headers["content-disposition"]
+
+
+def test_kml_without_coordinates_is_explained_on_a_page(client: TestClient) -> None:
+    page = client.post("/assess", data=example_form()).text
+    assert "Zones as KML" not in page and "KML needs the site's latitude" in page
+    response = client.post("/assess/zones.kml", data={"plan_json": json.dumps(example_plan())})
+    assert response.status_code == 422
+    assert "text/html" in response.headers["content-type"]
+    assert "site.lat" in response.text
+
+
+def test_plan_pages_refuse_a_missing_plan_with_a_page(client: TestClient) -> None:
+    for path in ("/edit", "/assess/map", "/assess/zones.geojson"):
+        response = client.post(path, data={})
+        assert response.status_code == 422, path
+        assert "text/html" in response.headers["content-type"]
+        assert "plan_json" in response.text
