@@ -33,4 +33,11 @@ def serve(host: str | None = None, port: int | None = None, db_path: str | None 
         settings.port,
         settings.db_path.resolve(),
     )
-    uvicorn.run(create_app(settings), host=settings.host, port=settings.port, log_level="info")
+    # access_log off: app/web/middleware.py writes the one line per request (with its time).
+    uvicorn.run(
+        create_app(settings),
+        host=settings.host,
+        port=settings.port,
+        log_level="info",
+        access_log=False,
+    )

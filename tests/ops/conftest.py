@@ -8,6 +8,10 @@ simulation slot) independently of which model routes exist yet.
 
 from __future__ import annotations
 
+import os
+import socket
+import subprocess
+import sys
 import threading
 import time
 from collections.abc import Iterator
@@ -16,6 +20,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+import httpx
 import pytest
 import uvicorn
 from fastapi import FastAPI, Request, UploadFile
@@ -161,3 +166,65 @@ def assert_error_shape(body: Any) -> None:
         assert set(e) == {"field", "message"}, e
         assert isinstance(e["field"], str) and e["field"], e
         assert isinstance(e["message"], str) and e["message"], e
+
+
+# ---- a real `rsoplan serve` in a subprocess ------------------------------------------------
+
+
+def free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        port: int = s.getsockname()[1]
+        return port
+
+
+@dataclass
+class ServerProcess:
+    proc: subprocess.Popen[bytes]
+    base: str
+    log_path: Path
+
+    def log(self) -> str:
+        return self.log_path.read_text("utf-8", errors="replace")
+
+
+def start_serve(
+    db_path: Path, log_path: Path, env: dict[str, str] | None = None, timeout_s: float = 30.0
+) -> ServerProcess:
+    """``python -m app.cli serve`` on 127.0.0.1 (a free port), waited for until /healthz."""
+    port = free_port()
+    full_env = {k: v for k, v in os.environ.items() if not k.startswith("RSO_")}
+    full_env.update({"PYTHONUNBUFFERED": "1", **(env or {})})
+    log_file = log_path.open("ab")
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "app.cli", "serve", "--port", str(port), "--db", str(db_path)],
+        cwd=Path(__file__).resolve().parents[2],
+        env=full_env,
+        stdout=log_file,
+        stderr=subprocess.STDOUT,
+    )
+    log_file.close()
+    server = ServerProcess(proc, f"http://127.0.0.1:{port}", log_path)
+    deadline = time.monotonic() + timeout_s
+    while True:
+        if proc.poll() is not None:
+            raise RuntimeError(f"rsoplan serve exited ({proc.returncode}):\n{server.log()}")
+        try:
+            if httpx.get(server.base + "/healthz", timeout=1).status_code == 200:
+                return server
+        except httpx.HTTPError:
+            pass
+        if time.monotonic() > deadline:
+            proc.kill()
+            raise RuntimeError(f"rsoplan serve did not answer:\n{server.log()}")
+        time.sleep(0.1)
+
+
+def stop(server: ServerProcess) -> None:
+    if server.proc.poll() is None:
+        server.proc.terminate()
+        try:
+            server.proc.wait(timeout=10)
+        except subprocess.TimeoutExpired:
+            server.proc.kill()
+            server.proc.wait(timeout=10)

@@ -1,0 +1,32 @@
+"""`rsoplan serve` as an operator sees it: the start-up line and one log line per request."""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import httpx
+
+from tests.ops.conftest import start_serve, stop
+
+
+def test_startup_line_and_one_line_per_request(tmp_path: Path) -> None:
+    db = tmp_path / "field.sqlite3"
+    server = start_serve(db, tmp_path / "serve.log")
+    try:
+        port = int(server.base.rsplit(":", 1)[1])
+        with httpx.Client(base_url=server.base, timeout=10) as client:
+            assert client.get("/healthz").status_code == 200
+            assert client.get("/no/such/page").status_code == 404
+            big = client.post("/api/v1/drift", content=b"x" * 2_000_000)
+            assert big.status_code == 413
+    finally:
+        stop(server)
+    log = server.log()
+    # Where the database is and which address it listens on, both true.
+    assert f"listening on http://127.0.0.1:{port}, database {db.resolve()}" in log, log
+    assert db.exists()
+    # The app's own access line (method, path, status, ms), and not uvicorn's as well.
+    assert re.search(r"GET /no/such/page 404 \d+\.\d ms", log), log
+    assert re.search(r"POST /api/v1/drift 413 \d+\.\d ms", log), log
+    assert '"GET /no/such/page HTTP/1.1" 404' not in log, log
