@@ -56,6 +56,8 @@ def paper_range_m(
     theta = _angles(angle_deg)
     _positive(burnout_velocity_ms, "burnout_velocity_ms")
     _positive(time_to_apogee_s, "time_to_apogee_s")
+    if not np.isfinite(burnout_velocity_ms * time_to_apogee_s):
+        raise ModelInputError("burnout_velocity_ms", "V x t is too large to be a flight")
     result: FloatArray = 2.0 * burnout_velocity_ms * time_to_apogee_s * np.sin(np.radians(theta))
     return result
 

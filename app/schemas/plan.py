@@ -125,10 +125,11 @@ class Flight(StrictModel):
     )
     launch_angle_deg: float = Field(default=0.0, ge=0, le=90, description="from vertical")
     launch_azimuth_deg: float = Field(default=0.0, ge=0, le=360, description="rail leans to")
-    burnout_velocity_ms: float | None = Field(default=None, gt=0)
-    time_to_apogee_s: float | None = Field(default=None, gt=0)
+    # Bounds far beyond any amateur rocket: they keep eq. 1's product V t finite.
+    burnout_velocity_ms: float | None = Field(default=None, gt=0, le=20_000)
+    time_to_apogee_s: float | None = Field(default=None, gt=0, le=3_600)
     rail_length_m: float | None = Field(default=None, gt=0, le=100)
-    rail_exit_velocity_ms: float | None = Field(default=None, gt=0)
+    rail_exit_velocity_ms: float | None = Field(default=None, gt=0, le=5_000)
     surface_wind_ms: float | None = Field(default=None, ge=0, le=100)
     apogee_offset_east_m: float = 0.0
     apogee_offset_north_m: float = 0.0

@@ -60,6 +60,16 @@ PHYSICS_FIELDS = {
     "time_s": "motor.eng",
     "propellant_mass_kg": "motor.eng",
     "flight": "flight",
+    # app.physics.ballistic's argument names
+    "burnout_velocity_ms": "flight.burnout_velocity_ms",
+    "time_to_apogee_s": "flight.time_to_apogee_s",
+    "apogee_m": "flight.apogee_m_agl",
+    "expected_apogee_m": "flight.apogee_m_agl",
+    "max_altitude_m": "flight.apogee_m_agl",
+    "angle_deg": "flight.launch_angle_deg",
+    "rail_exit_speed_ms": "flight.rail_exit_velocity_ms",
+    "surface_wind_ms": "flight.surface_wind_ms",
+    "distance_m": "site.distance_to_nearest_dwelling_m",
 }
 
 LABEL_NUMERIC = "numeric point-mass trajectory (MODEL.md 8; RK4, drag, thrust curve, rail)"
@@ -286,10 +296,13 @@ def run(
         if nearest_dwelling_m is not None
         else plan.site.distance_to_nearest_dwelling_m
     )
-    paper, paper_curve, use_vt = _paper(plan, warnings)
-    if method_of(plan) == "numeric":
-        return _run_numeric(plan, motors, dwelling, paper, warnings)
-    return _run_paper(plan, dwelling, paper, paper_curve, use_vt, warnings)
+    try:
+        paper, paper_curve, use_vt = _paper(plan, warnings)
+        if method_of(plan) == "numeric":
+            return _run_numeric(plan, motors, dwelling, paper, warnings)
+        return _run_paper(plan, dwelling, paper, paper_curve, use_vt, warnings)
+    except ModelInputError as exc:
+        raise plan_error(exc, PHYSICS_FIELDS) from exc
 
 
 def _run_paper(

@@ -144,3 +144,5 @@ def test_bad_speeds_are_refused() -> None:
         bal.weathercock_angle_deg(3.0, 0.0)
     with pytest.raises(ModelInputError, match="apogee_m"):
         bal.tartaglia_max_range_m(-1.0)
+    with pytest.raises(ModelInputError, match="too large"):
+        bal.paper_range_m(5.0, 1e200, 1e200)  # V t overflows: an error, not NaN

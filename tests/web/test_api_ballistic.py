@@ -81,6 +81,8 @@ def _field_errors(r: Any) -> dict[str, str]:
         (lambda p: p.update(motor={"eng": "0.1 100\n"}), "motor.eng"),
         (lambda p: p.update(motor={"eng": K450, "motor_id": "x"}), "motor.eng"),
         (lambda p: p["flight"].pop("rail_length_m"), "flight.rail_length_m"),
+        (lambda p: p["flight"].update(burnout_velocity_ms=1e308), "flight.burnout_velocity_ms"),
+        (lambda p: p["flight"].update(time_to_apogee_s=0.0), "flight.time_to_apogee_s"),
     ],
 )
 def test_bad_input_is_a_422_naming_the_field(
