@@ -26,6 +26,7 @@ from app.errors import FieldError, PlanError
 from app.examples import example_plan
 from app.paths import plotly_js, static_dir
 from app.schemas.plan import Plan
+from app.services.ballistic import MotorLookup
 from app.web import forms
 from app.web.deps import RunnerDep, SettingsDep, check_sample_cap
 from app.web.errors import error_body, field_errors_from_pydantic
@@ -54,6 +55,12 @@ MAP_PAGE_CSP = "; ".join(
         "frame-ancestors 'none'",
     ]
 )
+
+
+def _motors(request: Request) -> MotorLookup | None:
+    """Uploaded motors come from the app's store, as for POST /api/v1/assess."""
+    store = getattr(request.app.state, "store", None)
+    return store.get_motor if store is not None else None
 
 
 def _wants_json(request: Request) -> bool:
@@ -164,7 +171,7 @@ async def _results(
     request: Request, plan: Plan, settings: SettingsDep, runner: RunnerDep
 ) -> Results:
     check_sample_cap(plan, settings)
-    return await runner.run(build_results, plan)
+    return await runner.run(build_results, plan, _motors(request))
 
 
 async def _assess(
@@ -230,7 +237,7 @@ async def zones_file(
     try:
         plan = await _plan_from_hidden_field(request)
         check_sample_cap(plan, settings)
-        body, media_type = await runner.run(zones_download, plan, fmt)
+        body, media_type = await runner.run(zones_download, plan, fmt, _motors(request))
     except PlanError as exc:
         return _error_page(request, 422, f"No zones file ({fmt})", exc.errors)
     name = f"zones.{fmt}"

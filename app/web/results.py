@@ -1,18 +1,16 @@
 """The results page's data: one plan -> the API's answer, its figures and its tables.
 
 :func:`build_results` runs in the simulation runner (CPU work). The page and its JSON twin
-both come from the same :class:`Results`: ``answer`` is exactly what the API answers for the
-plan (``POST /api/v1/assess``, or ``/api/v1/drift`` while the assess service is missing from
-a build), and the page only formats it.
+both come from the same :class:`Results`: ``answer`` is exactly what ``POST /api/v1/assess``
+answers for the plan (the same service, the same serialisation), and the page only formats
+it.
 """
 
 from __future__ import annotations
 
-import importlib
 import json
 from dataclasses import dataclass, field
-from types import ModuleType
-from typing import Any, Literal
+from typing import Any
 
 import numpy as np
 import shapely
@@ -20,28 +18,18 @@ from numpy.typing import NDArray
 from pydantic import BaseModel
 
 from app import __version__, plots
-from app.errors import PlanError
 from app.schemas.plan import Plan
+from app.services import assess as assess_service
+from app.services.ballistic import MotorLookup
 
 FT = 0.3048
 KT = 1852.0 / 3600.0
-Kind = Literal["assess", "drift"]
 
 STATUS_WORDS = {
     "go": ("GO", "The rules allow this flight."),
     "no_go": ("NO GO", "Do not launch: a rule forbids this flight."),
     "judgement": ("RSO JUDGEMENT", "The rules leave this flight to the RSO's judgement."),
 }
-
-
-def _service() -> tuple[ModuleType, Kind]:
-    """The assess service when this build has it, else the drift service alone."""
-    try:
-        return importlib.import_module("app.services.assess"), "assess"
-    except ModuleNotFoundError as exc:
-        if exc.name != "app.services.assess":
-            raise
-    return importlib.import_module("app.services.drift"), "drift"
 
 
 def _as_json(answer: Any) -> dict[str, Any]:
@@ -54,7 +42,6 @@ def _as_json(answer: Any) -> dict[str, Any]:
 @dataclass
 class Results:
     plan: Plan
-    kind: Kind
     answer: dict[str, Any]
     figures: dict[str, plots.Figure] = field(default_factory=dict)
     map_figure: plots.Figure | None = None
@@ -71,8 +58,7 @@ class Results:
     def warnings(self) -> list[str]:
         """The answer's warnings and the drift's, each once, in order."""
         # An assess answer repeats the drift's warnings in its own list (prefixed "drift:").
-        every = self.answer.get("warnings") if self.kind == "assess" else None
-        return list(dict.fromkeys(every if every is not None else self.drift.get("warnings") or []))
+        return list(dict.fromkeys(self.answer.get("warnings") or []))
 
     def context(self) -> dict[str, Any]:
         decision = self.answer.get("decision")
@@ -82,7 +68,6 @@ class Results:
             "active": "form",
             "plan": self.plan,
             "plan_json": self.plan.model_dump_json(exclude_none=True),
-            "kind": self.kind,
             "answer": self.answer,
             "drift": self.drift,
             "ballistic": self.ballistic,
@@ -136,11 +121,10 @@ def zone_size(zone: dict[str, Any] | None) -> str:
 # --- building -------------------------------------------------------------------------
 
 
-def build_results(plan: Plan) -> Results:
-    """Run the plan through the service and build everything the page draws."""
-    service, kind = _service()
-    answer = _as_json(service.run(plan))
-    results = Results(plan=plan, kind=kind, answer=answer)
+def build_results(plan: Plan, motors: MotorLookup | None = None) -> Results:
+    """Run the plan through the assess service and build everything the page draws."""
+    answer = _as_json(assess_service.run(plan, motors=motors))
+    results = Results(plan=plan, answer=answer)
     results.figures = figures_for(plan, answer)
     if plan.site.has_coordinates:
         results.map_figure = map_for(plan, answer)
@@ -234,17 +218,12 @@ def map_for(plan: Plan, answer: dict[str, Any]) -> plots.Figure:
     )
 
 
-def zones_download(plan: Plan, fmt_name: str) -> tuple[str, str]:
-    """The zones file of the plan: (text, media type)."""
-    service, kind = _service()
-    if kind != "assess":
-        raise PlanError.single("zones", "this build has no zones service (app.services.assess)")
-    answer = service.run(plan)
+def zones_download(plan: Plan, fmt_name: str, motors: MotorLookup | None = None) -> tuple[str, str]:
+    """The zones file of the plan, as the API's export gives it: (text, media type)."""
+    answer = assess_service.run(plan, motors=motors)
     if fmt_name == "kml":
-        return str(service.zones_kml(answer)), "application/vnd.google-earth.kml+xml"
-    geojson = service.zones_geojson(answer)
-    text = geojson if isinstance(geojson, str) else json.dumps(geojson)
-    return text, "application/geo+json"
+        return assess_service.zones_kml(answer), "application/vnd.google-earth.kml+xml"
+    return json.dumps(assess_service.zones_geojson(answer)), "application/geo+json"
 
 
 # --- the tables of inputs (the data pack) -----------------------------------------------

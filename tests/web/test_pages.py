@@ -10,20 +10,15 @@ from typing import Any
 
 import pytest
 from fastapi.testclient import TestClient
+from markupsafe import escape
 
 from app.examples import example_plan
 from app.schemas.plan import Plan
 from app.web import forms
-from app.web.results import _service
 
 
 def example_form() -> dict[str, str]:
     return dict(forms.form_from_plan(example_plan()).values)
-
-
-def api_path() -> str:
-    _module, kind = _service()
-    return f"/api/v1/{kind}"
 
 
 def embedded_json(page: str, element_id: str) -> dict[str, Any]:
@@ -189,14 +184,15 @@ def test_results_page_shows_the_decision_first_then_the_plots(client: TestClient
     assert {"landing", "mean_landing", "apogee", "site"} <= set(roles)
     landing = next(t for t in zones["data"] if t["meta"]["role"] == "landing")
     assert len(landing["x"]) == example_plan()["simulation"]["samples"]
-    assert "model rso-drift" in page or "model " in page
+    model = client.post("/assess.json", data=example_form()).json()["drift"]["model_version"]
+    assert f"model {html.escape(model)}" in page
     assert "seed 1" in page
 
 
 def test_results_json_twin_is_exactly_the_api_answer(client: TestClient) -> None:
     values = example_form()
     parsed, _ = forms.plan_from_form(values)
-    api = client.post(api_path(), json=parsed.model_dump(mode="json"))
+    api = client.post("/api/v1/assess", json=parsed.model_dump(mode="json"))
     assert api.status_code == 200
     twin = client.post("/assess.json", data=values)
     assert twin.status_code == 200
@@ -207,8 +203,7 @@ def test_results_json_twin_is_exactly_the_api_answer(client: TestClient) -> None
 
 def test_results_page_draws_what_the_twin_answers(client: TestClient) -> None:
     values = example_form()
-    answer = client.post("/assess.json", data=values).json()
-    drift = answer.get("drift", answer)
+    drift = client.post("/assess.json", data=values).json()["drift"]
     figures = figures_of(client.post("/assess", data=values).text)
     mean = next(t for t in figures["zones"]["data"] if t["meta"]["role"] == "mean_landing")
     assert mean["x"][0] == pytest.approx(drift["mean_landing"]["east_m"] / 1000, abs=1e-4)
@@ -420,3 +415,29 @@ def test_plan_pages_refuse_a_missing_plan_with_a_page(client: TestClient) -> Non
         assert response.status_code == 422, path
         assert "text/html" in response.headers["content-type"]
         assert "plan_json" in response.text
+
+
+def test_every_finding_of_the_decision_is_on_the_page(client: TestClient) -> None:
+    values = example_form()
+    values["features_geojson"] = json.dumps(LOCAL_FEATURES)
+    answer = client.post("/assess.json", data=values).json()
+    page = client.post("/assess", data=values).text
+    decision = answer["decision"]
+    words = {"go": "GO", "no_go": "NO GO", "judgement": "RSO JUDGEMENT"}[decision["status"]]
+    assert f'<section class="decision {decision["status"]}"' in page
+    assert f'id="decision-status">{words}</p>' in page
+    assert page.count('<li class="finding">') == len(decision["findings"]) > 0
+    for finding in decision["findings"]:
+        assert str(escape(finding["message"])) in page
+
+
+def test_a_plan_without_wind_shows_the_ballistic_zones_only(client: TestClient) -> None:
+    values = {k: v for k, v in example_form().items() if not k.startswith("wind_")}
+    values.update({"wind_altitude_0": "", "wind_direction_0": "", "wind_speed_0": ""})
+    response = client.post("/assess", data=values)
+    assert response.status_code == 200
+    assert "No wind profile was given" in response.text
+    zones = figures_of(response.text)["zones"]
+    drawn = {t["meta"].get("zone") for t in zones["data"] if t["meta"]["role"] == "zone"}
+    assert drawn == {"red", "amber", "blue"}
+    assert client.post("/assess.json", data=values).json()["drift"] is None
