@@ -8,6 +8,8 @@ from pathlib import Path
 from typing import Any
 
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 from app.errors import PlanError
 from app.schemas.plan import Plan
@@ -242,3 +244,45 @@ def test_summary_names_the_zones(plan: dict[str, Any]) -> None:
     text = service.summary(service.run(Plan.model_validate(numeric_plan(plan))))
     assert "(blue)" in text and "(amber)" in text and "(red)" in text
     assert "apogee" in text and "FAA_101_25_G" in text
+
+
+@pytest.mark.slow
+@settings(
+    max_examples=40, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture]
+)
+@given(
+    dry=st.floats(0.3, 40.0),
+    diameter=st.floats(0.02, 0.3),
+    cd=st.floats(0.0, 3.0),
+    rail=st.floats(0.1, 20.0),
+    angle=st.floats(0.0, 90.0),
+    azimuth=st.floats(0.0, 360.0),
+    elevation=st.floats(-400.0, 5000.0),
+    dwelling=st.one_of(st.none(), st.floats(1.0, 50_000.0)),
+    wind=st.one_of(st.none(), st.floats(0.0, 60.0)),
+)
+def test_any_sane_numeric_plan_answers_or_says_why(
+    plan: dict[str, Any],
+    dry: float,
+    diameter: float,
+    cd: float,
+    rail: float,
+    angle: float,
+    azimuth: float,
+    elevation: float,
+    dwelling: float | None,
+    wind: float | None,
+) -> None:
+    p = numeric_plan(copy.deepcopy(plan), rail_length_m=rail, launch_angle_deg=angle)
+    p["rocket"].update(dry_mass_kg=dry, body_diameter_m=diameter, drag_coefficient=cd)
+    p["flight"].update(launch_azimuth_deg=azimuth, surface_wind_ms=wind)
+    p["site"].update(elevation_m=elevation, distance_to_nearest_dwelling_m=dwelling)
+    try:
+        answer = service.run(Plan.model_validate(p))
+    except PlanError as exc:
+        assert exc.errors[0].field == "motor" and "cannot lift off" in exc.errors[0].message
+        return
+    numbers = [answer.expected_range_m, answer.max_range_m, answer.apogee_m_agl]
+    numbers += [pt.range_m for pt in answer.range_vs_angle]
+    assert all(math.isfinite(x) and x >= 0 for x in numbers if x is not None)
+    assert answer.max_range_m >= max(pt.range_m for pt in answer.range_vs_angle) - 1e-9
