@@ -11,13 +11,13 @@ import httpx
 import pytest
 
 from app.examples import example_plan
-from tests.browser.conftest import RecordedPage, browser, desktop, server  # noqa: F401
+from tests.browser.conftest import RecordedPage
 from tests.store.conftest import DAY_WIND
 
 pytestmark = pytest.mark.browser
 
 
-def test_assess_read_the_data_pack_and_sign_off(server: str, desktop: RecordedPage) -> None:  # noqa: F811
+def test_assess_read_the_data_pack_and_sign_off(server: str, desktop: RecordedPage) -> None:
     pytest.importorskip("app.services.assess")
     plan = example_plan()
     plan["site"].update(lat=51.45, lon=-2.58)
