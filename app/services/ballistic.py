@@ -438,7 +438,12 @@ def _run_numeric(
         wc_angle = bal.weathercock_angle_deg(f.surface_wind_ms, v_rail)
         extra.append(wc_angle)
         methods["weathercock_angle_deg"] = "atan(w / v_rail), v_rail from the numeric trajectory"
-        methods["weathercock_range_m"] = label
+        methods["weathercock_range_m"] = "numeric, the rail set at the weathercock angle" + (
+            " (the plan's wind also turns the simulated rocket, so part of the "
+            "weathercocking is counted twice)"
+            if plan.wind is not None
+            else ""
+        )
     limit = None
     bracket: list[float] = []
     if dwelling is not None:
