@@ -18,7 +18,7 @@ from fastapi.responses import HTMLResponse, RedirectResponse, Response
 from pydantic import ValidationError
 from starlette.datastructures import FormData, UploadFile
 
-from app.errors import FieldError, PlanError
+from app.errors import FieldError, NotFound, PlanError
 from app.schemas.plan import Plan, Wind
 from app.schemas.store import AssessmentIn
 from app.services import plans as service
@@ -26,6 +26,7 @@ from app.store import AssessmentRow, Conflict, PlanRow, Store
 from app.web.auth import check_page_write, render_form_page
 from app.web.deps import RunnerDep, SettingsDep, StoreDep, check_sample_cap
 from app.web.errors import field_errors_from_pydantic
+from app.web.templating import render
 
 router = APIRouter(tags=["pages"])
 
@@ -148,6 +149,14 @@ def _findings(answer: dict[str, Any]) -> list[dict[str, Any]]:
     return [f for f in findings if isinstance(f, dict)]
 
 
+def _not_found_page(request: Request, exc: NotFound) -> Response:
+    """A page's 404 is a page (its JSON twin keeps the API's JSON 404)."""
+    if _wants_json(request):
+        raise exc
+    context = {"title": "Not found", "message": str(exc), "errors": [], "status_code": 404}
+    return render(request, "error.html", context, 404)
+
+
 def _wants_json(request: Request) -> bool:
     accept = request.headers.get("accept", "")
     return "application/json" in accept and "text/html" not in accept
@@ -259,7 +268,10 @@ def plan_json(plan_id: str, store: StoreDep) -> Response:
 
 @router.get("/plans/{plan_id}", response_class=HTMLResponse)
 def plan_page(plan_id: str, request: Request, store: StoreDep) -> Response:
-    return _plan_page(request, store, plan_id)
+    try:
+        return _plan_page(request, store, plan_id)
+    except NotFound as exc:
+        return _not_found_page(request, exc)
 
 
 def _wind_from_form(form: FormData) -> Wind:
@@ -346,7 +358,10 @@ def datapack_json(assessment_id: str, store: StoreDep) -> Response:
 
 @router.get("/assessments/{assessment_id}/datapack", response_class=HTMLResponse)
 def datapack_page(assessment_id: str, request: Request, store: StoreDep) -> Response:
-    data = datapack_data(store, assessment_id)
+    try:
+        data = datapack_data(store, assessment_id)
+    except NotFound as exc:
+        return _not_found_page(request, exc)
     if _wants_json(request):
         return _json(data)
     answer = data["assessment"]["answer"]

@@ -41,10 +41,18 @@ MISSING = "0123456789abcdef0123456789abcdef"
 def test_unknown_id_is_404(
     app_client: TestClient, method: str, path: str, body: dict[str, Any] | None
 ) -> None:
-    r = app_client.request(method, path, json=body)
+    r = app_client.request(method, path, json=body, headers={"accept": "application/json"})
     assert r.status_code == 404, r.text
     errors = r.json()["errors"]
     assert errors and MISSING in errors[0]["message"]
+
+
+@pytest.mark.parametrize("path", [f"/plans/{MISSING}", f"/assessments/{MISSING}/datapack"])
+def test_unknown_id_on_a_page_is_a_404_page(app_client: TestClient, path: str) -> None:
+    r = app_client.get(path)
+    assert r.status_code == 404
+    assert r.headers["content-type"].startswith("text/html")
+    assert "Not found" in r.text and MISSING in r.text
 
 
 def test_zones_of_a_plan_without_assessment_is_404(
