@@ -314,14 +314,21 @@ def _answer(
     sources = _sources(result)
     descent = _descent(result, sources, plan.rocket.dry_mass_kg)
     east, north = result.landing_east_m, result.landing_north_m
-    points = np.round(np.column_stack([east, north]), POINT_DECIMALS).tolist()
+    # One list of (east, north) tuples, built without an intermediate list of lists.
+    points = list(
+        zip(
+            np.round(east, POINT_DECIMALS).tolist(),
+            np.round(north, POINT_DECIMALS).tolist(),
+            strict=True,
+        )
+    )
     flight = result.flight
     path = result.path
     return DriftAnswer(
         model_version=MODEL_VERSION,
         samples=result.samples.count,
         seed=plan.simulation.seed,
-        landing_points=[(p[0], p[1]) for p in points],
+        landing_points=points,
         mean_landing=_landing(scatter.mean_east_m, scatter.mean_north_m),
         mean_path_landing=_landing(
             path.landing_east_m + flight.apogee_offset_east_m,
