@@ -104,11 +104,19 @@ def build_wind(
                 "valid_from": valid_from,
                 "valid_to": valid_to,
                 "levels": levels,
-                "notes": [n[:500] for n in notes][:50],
+                "notes": _capped(notes),
             }
         )
     except ValidationError as exc:
         raise PlanError(_errors(exc, None)) from exc
+
+
+def _capped(notes: Sequence[str], limit: int = 50) -> list[str]:
+    """At most ``limit`` notes (the schema's cap), the last saying how many were left out."""
+    clipped = [n[:500] for n in notes]
+    if len(clipped) <= limit:
+        return clipped
+    return clipped[: limit - 1] + [f"... and {len(clipped) - limit + 1} more notes"]
 
 
 def _level(row: RawLevel) -> WindLevel:

@@ -237,6 +237,7 @@ def _finish(
 
 def _merge_repeated(rows: list[RawLevel], notes: list[str]) -> list[RawLevel]:
     by_height: dict[float, RawLevel] = {}
+    merged: list[str] = []
     for row in rows:
         first = by_height.get(row.altitude)
         if first is None:
@@ -249,10 +250,10 @@ def _merge_repeated(rows: list[RawLevel], notes: list[str]) -> list[RawLevel]:
                 f"{first.line_no}: {first.direction_deg:g} deg {first.speed:g}; here "
                 f"{row.direction_deg:g} deg {row.speed:g}): one wind per height expected",
             )
-        notes.append(
-            f"height {row.altitude:g} m given twice with the same wind (lines "
-            f"{first.line_no} and {row.line_no}): merged"
-        )
+        merged.append(f"{row.altitude:g} m (lines {first.line_no} and {row.line_no})")
+    if merged:
+        shown = ", ".join(merged[:5]) + (f" and {len(merged) - 5} more" if len(merged) > 5 else "")
+        notes.append(f"height given twice with the same wind, merged: {shown}")
     return list(by_height.values())
 
 

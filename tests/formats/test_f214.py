@@ -109,3 +109,10 @@ def test_bad_text_names_the_line_and_what_was_expected(text: str, expected: str)
 def test_flight_levels() -> None:
     wind = f214.parse("FL240 | 270 | 45 | -37\nfl050 | 240 | 18 | +02\n")
     assert [lv.altitude for lv in wind.levels] == [24_000, 5_000]
+
+
+def test_many_notes_are_capped_with_a_count() -> None:
+    rows = "\n".join(f"{k} | VRB | 5" for k in range(1, 60)) + "\n60 | 270 | 10\n"
+    wind = f214.parse(rows)
+    assert len(wind.notes) == 50
+    assert wind.notes[-1] == "... and 11 more notes"  # 59 VRB notes + 'no VALID line'

@@ -30,7 +30,7 @@ def test_text_list_page() -> None:
     low = wind.levels[-1]
     assert (low.direction_deg, low.speed, low.temperature_c) == (230, 8, 18.4)
     assert any("2 levels without a wind" in n for n in wind.notes)
-    assert any("769 m given twice with the same wind" in n and "merged" in n for n in wind.notes)
+    assert "height given twice with the same wind, merged: 769 m (lines 14 and 15)" in wind.notes
     assert wind.source is not None and "observed 2026-06-13 12:00Z" in wind.source
 
 
