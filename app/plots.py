@@ -288,8 +288,10 @@ def zones_figure(
         "Zones around the launch site",
         xaxis=_axis("km east of the launch site", constrain="domain"),
         yaxis=_axis("km north of the launch site", scaleanchor="x", scaleratio=1),
-        legend={"orientation": "h", "x": 0, "y": -0.2, "yanchor": "top"},
-        margin={"l": 70, "r": 10, "t": 50, "b": 60},
+        # The legend sits at the bottom of the figure, under the axis title, whatever the
+        # plot's height (container coordinates; the margin leaves it room).
+        legend={"orientation": "h", "x": 0, "y": 0, "yref": "container", "yanchor": "bottom"},
+        margin={"l": 70, "r": 10, "t": 50, "b": 150},
     )
     return {"data": traces, "layout": layout, "config": CONFIG}
 
@@ -317,6 +319,7 @@ def landing_close_up(zones_fig: Figure, pad: float = 0.15) -> Figure:
     layout["xaxis"]["range"] = [round(cx - span / 2, 4), round(cx + span / 2, 4)]
     layout["yaxis"]["range"] = [round(cy - span / 2, 4), round(cy + span / 2, 4)]
     layout["showlegend"] = False
+    layout["margin"] = {**layout["margin"], "b": 60}
     return {"data": zones_fig["data"], "layout": layout, "config": CONFIG}
 
 

@@ -28,7 +28,10 @@
       if (el.id === "plot-zones") {
         update.width = 675;
         update.height = 375;
-        update.legend = { orientation: "v", x: 1.02, y: 1, xanchor: "left", yanchor: "top" };
+        update.legend = {
+          orientation: "v", x: 1.02, y: 1, xanchor: "left", yanchor: "top", yref: "paper"
+        };
+        update["margin.b"] = 50;
       }
       Plotly.relayout(el, update);
     });
@@ -39,7 +42,7 @@
       Plotly.relayout(el, {
         width: null, height: null, autosize: true,
         "font.size": fig.layout.font.size, "title.font.size": fig.layout.title.font.size,
-        legend: fig.layout.legend
+        legend: fig.layout.legend, "margin.b": fig.layout.margin.b
       });
     });
   }

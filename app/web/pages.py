@@ -6,8 +6,10 @@
   ``Accept: application/json``): exactly the answer of ``POST /api/v1/assess`` for the plan.
 - ``POST /assess/zones.geojson`` and ``/assess/zones.kml``: the zones of the plan the results
   page shows (its plan travels in a hidden field), for GIS and Google Earth.
-- ``POST /assess/map``: the opt-in map view, the one page allowed to fetch map tiles.
-- ``POST /edit``: the form refilled from a plan (the results page's "Change this plan").
+- ``POST /assess/map``: the opt-in map view, the one page allowed to fetch map tiles; JSON
+  twin (``Accept``): the assess answer.
+- ``POST /edit``: the form refilled from a plan (the results page's "Change this plan");
+  JSON twin (``Accept``): that plan.
 """
 
 from __future__ import annotations
@@ -224,7 +226,11 @@ async def edit_page(request: Request) -> Response:
     try:
         plan = await _plan_from_hidden_field(request)
     except PlanError as exc:
+        if _wants_json(request):
+            raise
         return _error_page(request, 422, "No plan to edit", exc.errors)
+    if _wants_json(request):
+        return JSONResponse({"plan": plan.model_dump(mode="json", exclude_none=True)})
     return _form_page(request, forms.form_from_plan(plan.model_dump(mode="json")))
 
 
@@ -254,7 +260,11 @@ async def map_page(request: Request, settings: SettingsDep, runner: RunnerDep) -
         plan = await _plan_from_hidden_field(request)
         results = await _results(request, plan, settings, runner)
     except PlanError as exc:
+        if _wants_json(request):
+            raise
         return _error_page(request, 422, "No map", exc.errors)
+    if _wants_json(request):
+        return JSONResponse(results.answer)
     context = results.context()
     context["map_mode"] = True
     response = render(request, "map.html", context, 200)

@@ -441,3 +441,20 @@ def test_a_plan_without_wind_shows_the_ballistic_zones_only(client: TestClient) 
     drawn = {t["meta"].get("zone") for t in zones["data"] if t["meta"]["role"] == "zone"}
     assert drawn == {"red", "amber", "blue"}
     assert client.post("/assess.json", data=values).json()["drift"] is None
+
+
+def test_edit_and_map_pages_have_json_twins(client: TestClient) -> None:
+    plan = example_plan()
+    plan["site"].update({"lat": 51.45, "lon": -2.58})
+    form = {"plan_json": json.dumps(plan)}
+    accept = {"Accept": "application/json"}
+    edit = client.post("/edit", data=form, headers=accept)
+    assert edit.status_code == 200
+    assert (
+        edit.json()["plan"]["site"]
+        == Plan.model_validate(plan).model_dump(mode="json", exclude_none=True)["site"]
+    )
+    map_twin = client.post("/assess/map", data=form, headers=accept)
+    assert map_twin.json() == client.post("/api/v1/assess", json=plan).json()
+    refused = client.post("/edit", data={}, headers=accept)
+    assert refused.status_code == 422 and refused.json()["errors"][0]["field"] == "plan_json"
