@@ -142,6 +142,30 @@ def _errors(exc: ValidationError, line_no: int | None) -> list[FieldError]:
     return out
 
 
+MAX_LEVELS = 2_000  # the plan schema's cap on wind.levels
+
+
+def thin(
+    rows: list[RawLevel], notes: list[str], unit: str, limit: int = MAX_LEVELS
+) -> list[RawLevel]:
+    """At most ``limit`` levels, evenly spread by index with the lowest and highest kept.
+
+    A high-resolution sounding (one level every few metres) has more levels than a plan
+    holds; the drift uses layers of 3 m or more, so every second or third level is enough.
+    The thinning is said in ``notes``.
+    """
+    if len(rows) <= limit:
+        return rows
+    ordered = sorted(rows, key=lambda r: r.altitude)
+    step = (len(ordered) - 1) / (limit - 1)
+    kept = [ordered[round(i * step)] for i in range(limit)]
+    notes.append(
+        f"{len(ordered)} levels thinned to {limit} (every {step:.2f}th, lowest and highest "
+        f"kept; {ordered[0].altitude:g} to {ordered[-1].altitude:g} {unit})"
+    )
+    return kept
+
+
 def resolve_day(day: int, reference: date | None) -> date:
     """The date of a day-of-month stamp (an FB's ``VALID 040600Z``).
 

@@ -23,7 +23,7 @@ import re
 from collections.abc import Callable, Iterator
 from datetime import UTC, datetime, timedelta
 
-from app.formats.wind_common import RawLevel, build_wind, numbered_lines, text_error
+from app.formats.wind_common import RawLevel, build_wind, numbered_lines, text_error, thin
 from app.schemas.plan import Wind
 
 SOUNDING_VALID_H = 12
@@ -210,7 +210,7 @@ def _finish(
             f"the sounding has no winds: expected levels with a direction and a speed "
             f"({form}); every level's wind is blank",
         )
-    merged = _merge_repeated(rows, notes)
+    merged = thin(_merge_repeated(rows, notes), notes, "m")
     valid_to = None
     if observed is not None:
         valid_to = observed + timedelta(hours=SOUNDING_VALID_H)

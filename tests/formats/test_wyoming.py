@@ -88,3 +88,15 @@ def test_bad_cell_names_its_line() -> None:
     with pytest.raises(PlanError) as info:
         wyoming.parse_list(page)
     assert info.value.errors[0].message == "line 17: HGHT: expected a number, got '14x8'"
+
+
+def test_a_high_resolution_sounding_is_thinned_to_the_plans_cap() -> None:
+    head = "time,geopotential height_m,wind direction_degree,wind speed_m/s\n"
+    rows = "".join(
+        f"2026-06-13 11:00:00,{100 + 5 * i},{i % 360},{i / 500:.3f}\n" for i in range(5001)
+    )
+    wind = wyoming.parse_csv(head + rows)
+    heights = sorted(lv.altitude for lv in wind.levels)
+    assert len(heights) == 2000 and heights[0] == 100 and heights[-1] == 100 + 5 * 5000
+    assert max(b - a for a, b in zip(heights, heights[1:], strict=False)) <= 15
+    assert any("5001 levels thinned to 2000" in n for n in wind.notes)
