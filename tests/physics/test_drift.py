@@ -244,3 +244,19 @@ def test_range_bearing_stats_across_north() -> None:
 def test_layers_of_the_example_flight_from_40000_ft() -> None:
     layers = make_layers(0.0, 40_000 * FT, 100 * FT, 1_000 * FT)
     assert layers.count == 400
+
+
+@pytest.mark.slow
+def test_a_million_samples_stay_under_500_mb() -> None:
+    import tracemalloc
+
+    flight = DescentFlight(site_elevation_m=0.0, apogee_m_agl=40_000 * FT, main_deploy_m_agl=300.0)
+    path = mean_path(flight.layers(100 * FT), _sheared(), _body(), ATM)
+    tracemalloc.start()
+    try:
+        drawn = monte_carlo(path, ErrorModel(), 1_000_000, np.random.default_rng(1))
+        peak = tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+    assert drawn.count == 1_000_000 and np.all(np.isfinite(drawn.east_m))
+    assert peak < 500e6, f"{peak / 1e6:.0f} MB"
