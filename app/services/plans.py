@@ -13,6 +13,7 @@ import copy
 import hashlib
 import importlib
 import json
+from collections.abc import Callable
 from datetime import UTC, datetime
 from typing import Any
 
@@ -45,6 +46,9 @@ from app.store import (
     now_utc,
 )
 from app.web.errors import field_errors_from_pydantic
+
+# The ballistic service's motor lookup: an uploaded motor's .eng text by id, or None.
+MotorLookup = Callable[[str], str | None]
 
 
 def _assess() -> Any:
@@ -168,9 +172,10 @@ def assessment_input(saved_plan: dict[str, Any], day: AssessmentIn) -> Plan:
         raise PlanError(field_errors_from_pydantic(exc.errors())) from exc
 
 
-def run_input(plan: Plan) -> dict[str, Any]:
-    """Run the assess service; the answer as JSON data."""
-    answer = _assess().run(plan)
+def run_input(plan: Plan, motors: MotorLookup | None = None) -> dict[str, Any]:
+    """Run the assess service (``motors``: the store's uploaded .eng texts by id); the
+    answer as JSON data."""
+    answer = _assess().run(plan, motors=motors)
     data: dict[str, Any] = json.loads(answer.model_dump_json())
     return data
 
@@ -194,10 +199,10 @@ def new_assessment(plan: Plan, answer: dict[str, Any]) -> NewAssessment:
     )
 
 
-def rerun(row: AssessmentRow) -> tuple[bool, str]:
+def rerun(row: AssessmentRow, motors: MotorLookup | None = None) -> tuple[bool, str]:
     """Run a stored assessment's input again; whether the answer is the same bytes."""
     plan = Plan.model_validate(row.input)
-    fresh = canonical_json(run_input(plan))
+    fresh = canonical_json(run_input(plan, motors))
     return fresh == row.answer_json, fresh
 
 

@@ -311,7 +311,7 @@ async def assess_form(
             raise PlanError(field_errors_from_pydantic(exc.errors())) from exc
         plan = service.assessment_input(saved.plan, day)
         check_sample_cap(plan, settings)
-        answer = await runner.run(service.run_input, plan)
+        answer = await runner.run(service.run_input, plan, store.get_motor)
     except PlanError as exc:
         return _plan_page(request, store, plan_id, exc.errors, 422, echo)
     row = await run_in_threadpool(

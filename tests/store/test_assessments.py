@@ -135,3 +135,24 @@ def test_a_bad_day_wind_is_a_422_and_stores_nothing(
     )
     assert too_many.status_code == 422
     assert _store(app_client).counts()["assessments"] == 0
+
+
+def test_a_plan_with_an_uploaded_motor_reruns_after_import(
+    app_client: TestClient,
+    small_plan: dict[str, Any],
+    make_settings: Callable[..., Settings],
+    tmp_path: Path,
+) -> None:
+    """The motor is looked up in the store for the run, travels in the export, and the
+    club laptop re-runs the assessment to the same bytes with its imported copy."""
+    eng = (Path(__file__).resolve().parents[1] / "fixtures" / "motors" / "k450.eng").read_text()
+    motor_id = _store(app_client).add_motor("K450", eng)
+    small_plan["motor"] = {"motor_id": motor_id}
+    small_plan["flight"]["rail_length_m"] = 3.0
+    plan_id, assessment = _assessed_plan(app_client, small_plan)
+    assert assessment["answer"]["ballistic"]["method"] == "numeric"
+    exported = app_client.get(f"/api/v1/plans/{plan_id}/export").content
+    with TestClient(create_app(make_settings(db_path=tmp_path / "club.sqlite3"))) as club:
+        new_id = club.post("/api/v1/plans/import", content=exported, headers=JSON).json()["id"]
+        (row,) = _store(club).list_assessments(new_id)
+        assert club.get(f"/api/v1/assessments/{row.id}/rerun").json()["identical"] is True

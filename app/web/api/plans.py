@@ -158,7 +158,7 @@ async def create_assessment(
     saved = await run_in_threadpool(service.require_plan, store, plan_id)
     plan = service.assessment_input(saved.plan, body)
     check_sample_cap(plan, settings)
-    answer = await runner.run(service.run_input, plan)
+    answer = await runner.run(service.run_input, plan, store.get_motor)
     row = await run_in_threadpool(
         store.add_assessment, plan_id, service.new_assessment(plan, answer)
     )
@@ -174,7 +174,7 @@ def read_assessment(assessment_id: str, store: StoreDep) -> AssessmentOut:
 async def rerun_assessment(assessment_id: str, store: StoreDep, runner: RunnerDep) -> RerunOut:
     """Run the stored input again with its seed: is the answer the same, byte for byte?"""
     row = await run_in_threadpool(service.require_assessment, store, assessment_id)
-    identical, _fresh = await runner.run(service.rerun, row)
+    identical, _fresh = await runner.run(service.rerun, row, store.get_motor)
     return RerunOut(
         assessment_id=row.id,
         identical=identical,
