@@ -191,7 +191,7 @@ def plans_page(request: Request, store: StoreDep) -> Response:
 
 @router.post("/plans", response_class=HTMLResponse)
 async def save_plan_form(request: Request, store: StoreDep) -> Response:
-    """Save a plan from a page: a ``plan`` field with its JSON (the results page's plan)."""
+    """Save a plan from a page: a ``plan`` (or ``plan_json``) field with its JSON."""
     form = await request.form()
     check_page_write(request, form)
     try:
@@ -226,7 +226,8 @@ def _text(form: FormData, key: str) -> str:
 
 
 def _plan_from_form(form: FormData) -> Plan:
-    text = _text(form, "plan")
+    # "plan_json" is the hidden field the results page carries its plan in.
+    text = _text(form, "plan") or _text(form, "plan_json")
     if not text:
         raise PlanError.single("plan", "no plan was sent")
     try:

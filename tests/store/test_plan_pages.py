@@ -124,3 +124,15 @@ def test_assess_form_runs_the_model_and_keeps_it(
     )
     assert r.status_code == 422 and "wind.levels" in r.text
     assert len(_store(app_client).list_assessments(plan_id)) == 1
+
+
+def test_save_form_takes_the_results_page_field(
+    app_client: TestClient, small_plan: dict[str, Any]
+) -> None:
+    csrf = _csrf(app_client, "/plans")
+    form = {"csrf_token": csrf, "plan_json": json.dumps(small_plan)}
+    r = app_client.post("/plans", data=form, follow_redirects=False)
+    assert r.status_code == 303
+    bad = app_client.post("/plans", data={"csrf_token": csrf, "plan_json": "{"})
+    assert bad.status_code == 422 and "not JSON" in bad.text
+    assert _store(app_client).counts()["plans"] == 1
