@@ -225,6 +225,15 @@ WIND_CHOICES = (
         options=(("from", "from (as F214)"), ("toward", "toward")),
     ),
     _f("wind_source", "wind.source", "Source", kind="text", hint="optional"),
+    _f(
+        "wind_valid_from",
+        "wind.valid_from",
+        "Valid from",
+        "UTC",
+        kind="datetime",
+        hint="the forecast's validity; without it the decision needs the RSO",
+    ),
+    _f("wind_valid_to", "wind.valid_to", "Valid to", "UTC", kind="datetime"),
 )
 FIELDS: tuple[FormField, ...] = SITE + ROCKET + FLIGHT + ATMOSPHERE + SIMULATION + WIND_CHOICES
 _BY_NAME = {f.name: f for f in FIELDS}
@@ -257,6 +266,7 @@ class FormState:
     wind_rows: list[int]
     errors: dict[str, list[str]] = field(default_factory=dict)
     general_errors: list[str] = field(default_factory=list)
+    notes: list[str] = field(default_factory=list)  # what a wind import read or assumed
 
     def value(self, name: str) -> str:
         return self.values.get(name, "")
@@ -315,6 +325,14 @@ def _display(spec: FormField, raw: Any) -> str:
     if spec.kind == "int":
         return str(raw)
     return fmt_number(float(raw) / spec.factor)
+
+
+def parse_time(text: str) -> datetime | None:
+    """A typed UTC time (``YYYY-MM-DDTHH:MM`` or ISO 8601), or None when it is not one."""
+    moment = _parse_iso(text.strip()) if text.strip() else None
+    if moment is not None and moment.tzinfo is None:
+        moment = moment.replace(tzinfo=UTC)
+    return moment
 
 
 def _parse_iso(text: str) -> datetime | None:
@@ -527,7 +545,7 @@ def plan_data_from_form(
     levels = _wind_levels(rows, got)
     if levels:
         wind: dict[str, Any] = {
-            spec.path.split(".")[1]: got.text(spec.name) or None for spec in WIND_CHOICES
+            spec.path.split(".")[1]: _convert(spec, got, 1.0) for spec in WIND_CHOICES
         }
         wind["levels"] = levels
         data["wind"] = wind
@@ -640,3 +658,20 @@ def field_label(name: str) -> str:
 
 
 SPEED_LABELS = {"kt": "kt", "mph": "mph", "ms": "m/s", "kmh": "km/h"}
+
+
+def with_wind(values: Mapping[str, str], wind: Mapping[str, Any]) -> FormState:
+    """The typed form with its wind table and wind choices replaced by ``wind`` (a plan
+    ``wind`` block as JSON data), everything else as the user left it."""
+    kept = {
+        k: v
+        for k, v in values.items()
+        if not _WIND_NAME.match(k) and k not in {f.name for f in WIND_CHOICES}
+    }
+    filled = form_from_plan({"wind": wind})
+    wind_values = {
+        k: v
+        for k, v in filled.values.items()
+        if _WIND_NAME.match(k) or k in {f.name for f in WIND_CHOICES}
+    }
+    return FormState(values={**kept, **wind_values}, wind_rows=filled.wind_rows)

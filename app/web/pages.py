@@ -28,6 +28,7 @@ from app.errors import FieldError, PlanError
 from app.examples import example_plan
 from app.paths import plotly_js, static_dir
 from app.schemas.plan import Plan
+from app.services import wind as wind_service
 from app.services.ballistic import MotorLookup
 from app.web import forms
 from app.web.deps import RunnerDep, SettingsDep, check_sample_cap
@@ -84,6 +85,7 @@ def _form_page(request: Request, state: forms.FormState, status_code: int = 200)
             "simulation": forms.SIMULATION,
         },
         "chute_ways": forms.CHUTE_WAYS,
+        "wind_formats": wind_service.FORMATS,
         "speed_label": forms.SPEED_LABELS.get(state.value("wind_speed_unit"), "kt"),
         "label": forms.field_label,
         "open_atmosphere": any(n.startswith("atm_") for n in error_names),
@@ -218,6 +220,47 @@ async def _plan_from_hidden_field(request: Request) -> Plan:
     """The plan a results page carries in its hidden ``plan_json`` field."""
     text = (await request.form()).get("plan_json")
     return plan_from_json_text(text if isinstance(text, str) else "")
+
+
+_WIND_TEXT_FIELDS = {
+    "text": "wind_text",
+    "station": "wind_text_station",
+    "format": "wind_text_format",
+}
+
+
+@router.post("/form/wind", response_class=HTMLResponse, include_in_schema=False)
+async def form_read_wind(request: Request, runner: RunnerDep) -> Response:
+    """Read a pasted wind text (F214, FB, sounding, CSV) into the form's wind table.
+
+    The rest of the form comes back as typed; nothing is assessed. JSON twin (``Accept``):
+    the ``wind`` block, as ``POST /api/v1/wind/parse`` answers.
+    """
+    values, _upload, _errors = await _read_form(await request.form())
+    rows = forms.wind_rows_in(values)
+    moment = forms.parse_time(values.get("flight_launch_time", ""))
+    try:
+        wind = await runner.run(
+            wind_service.parse,
+            values.get("wind_text_format") or "f214",
+            values.get("wind_text", ""),
+            values.get("wind_text_station") or None,
+            reference_date=moment.date() if moment else None,
+        )
+    except PlanError as exc:
+        if _wants_json(request):
+            return JSONResponse(error_body(exc.errors), 422)
+        state = forms.state_with_errors(values, rows, [])
+        for err in exc.errors:
+            name = _WIND_TEXT_FIELDS.get(err.field.split(".")[0], "wind_text")
+            state.add_error(name, err.message)
+        return _form_page(request, state, 422)
+    if _wants_json(request):
+        return JSONResponse(wind.model_dump(mode="json"))
+    state = forms.with_wind(values, wind.model_dump(mode="json", exclude_none=True))
+    state.notes = [f"Read {len(wind.levels)} levels into the table: check them, then Assess."]
+    state.notes += list(getattr(wind, "notes", []) or [])
+    return _form_page(request, state)
 
 
 @router.post("/edit", response_class=HTMLResponse, include_in_schema=False)

@@ -45,6 +45,11 @@ def field_tag(page: str, name: str) -> str:
     return match.group(0)
 
 
+def field_value(page: str, name: str) -> str:
+    match = re.search(r'value="([^"]*)"', field_tag(page, name))
+    return html.unescape(match.group(1)) if match else ""
+
+
 def error_text(page: str, name: str) -> str:
     match = re.search(rf'<span class="field-error" id="e-{re.escape(name)}">(.*?)</span>', page)
     return html.unescape(match.group(1)) if match else ""
@@ -458,3 +463,54 @@ def test_edit_and_map_pages_have_json_twins(client: TestClient) -> None:
     assert map_twin.json() == client.post("/api/v1/assess", json=plan).json()
     refused = client.post("/edit", data={}, headers=accept)
     assert refused.status_code == 422 and refused.json()["errors"][0]["field"] == "plan_json"
+
+
+F214_TEXT = """F214 UPPER WIND AND TEMPERATURE  5130N 00230W
+VALID 09-15 UTC 13 JUN 2026
+ALT | DIR | SPD | TEMP
+24 | 300 | 40 | -37
+10 | 280 | 22 | -07
+02 | VRB | 06 | +09
+01 | 260 | 10 | +11
+"""
+
+
+def test_a_pasted_f214_fills_the_wind_table_and_keeps_the_rest(client: TestClient) -> None:
+    values = example_form()
+    values.update({"site_name": "Kept", "wind_text_format": "f214", "wind_text": F214_TEXT})
+    response = client.post("/form/wind", data=values)
+    assert response.status_code == 200
+    page = response.text
+    assert 'value="Kept"' in field_tag(page, "site_name")
+    rows = sorted(set(re.findall(r'name="wind_altitude_(\d+)"', page)), key=int)
+    typed = [
+        field_value(page, f"wind_{c}_{r}") for r in rows for c in ("altitude", "direction", "speed")
+    ]
+    assert typed[:3] == ["24000", "300", "40"] and len(rows) == 4
+    assert "checked" in field_tag(page, f"wind_variable_{rows[2]}")
+    assert 'value="2026-06-13T09:00"' in field_tag(page, "wind_valid_from")
+    assert "Read 4 levels" in page
+    # the table it filled is the plan that is then assessed
+    twin = client.post("/form/wind", data=values, headers={"Accept": "application/json"})
+    api = client.post("/api/v1/wind/parse", json={"format": "f214", "text": F214_TEXT})
+    assert twin.json() == api.json()
+
+
+def test_a_bad_wind_text_is_marked_on_the_form(client: TestClient) -> None:
+    values = example_form()
+    values.update({"wind_text_format": "f214", "wind_text": "this is not a chart"})
+    response = client.post("/form/wind", data=values)
+    assert response.status_code == 422
+    assert 'aria-invalid="true"' in field_tag(response.text, "wind_text")
+    assert error_text(response.text, "wind_text")
+    assert "this is not a chart" in response.text
+    assert 'value="24000"' in field_tag(response.text, "wind_altitude_0")  # table untouched
+
+
+def test_wind_validity_reaches_the_plan() -> None:
+    values = example_form()
+    values.update({"wind_valid_from": "2026-06-13T06:00", "wind_valid_to": "2026-06-13 12:00"})
+    parsed, _ = forms.plan_from_form(values)
+    assert parsed.wind is not None and parsed.wind.valid_from is not None
+    assert parsed.wind.valid_from.isoformat() == "2026-06-13T06:00:00+00:00"
+    assert parsed.wind.valid_to is not None and parsed.wind.valid_to.hour == 12
