@@ -9,6 +9,7 @@ token of app.web.auth; they change nothing on the server, so no login is asked f
 from __future__ import annotations
 
 import json
+from collections.abc import Mapping, Sequence
 from datetime import date as Date
 from datetime import datetime
 from typing import Any
@@ -18,6 +19,7 @@ from fastapi.responses import JSONResponse, Response
 from starlette.concurrency import run_in_threadpool
 from starlette.datastructures import FormData, UploadFile
 
+from app import plots
 from app.config import Settings
 from app.errors import FieldError, PlanError, ServiceUnavailable
 from app.schemas.plan import Plan, Wind
@@ -29,6 +31,7 @@ from app.web.api.window import assess_hours
 from app.web.auth import check_page_write, render_form_page
 from app.web.deps import RunnerDep, SettingsDep, check_sample_cap
 from app.web.errors import field_errors_from_pydantic
+from app.web.results import features_local
 
 router = APIRouter(tags=["pages"])
 
@@ -63,9 +66,13 @@ def parse_page_data(wind: Wind | None = None) -> dict[str, Any]:
     return data
 
 
-def window_figures(answer: WindowAnswer) -> dict[str, Any]:
+def window_figures(
+    answer: WindowAnswer, features: Sequence[Mapping[str, Any]] = ()
+) -> dict[str, Any]:
     """Plotly figure dicts: the surface wind against its limit, and the landings and green
-    zones of each hour on the zones plot (km east / north of the launch site)."""
+    zones of each hour on the zones plot (km east / north of the launch site), over the
+    site's features (``results.features_local``), so the RSO sees which hours' green zone
+    stays inside the land with permission."""
     times = [h.time.strftime("%H:%M") for h in answer.hours]
     mph = [h.surface_wind.speed_mph for h in answer.hours]
     colours = [STATUS_COLOURS[h.status] for h in answer.hours]
@@ -98,7 +105,7 @@ def window_figures(answer: WindowAnswer) -> dict[str, Any]:
         },
         "config": {"displaylogo": False, "responsive": True},
     }
-    traces: list[dict[str, Any]] = []
+    traces: list[dict[str, Any]] = []  # the day's own traces; the features go under them
     for hour in answer.hours:
         if hour.green is None:
             continue
@@ -140,12 +147,20 @@ def window_figures(answer: WindowAnswer) -> dict[str, Any]:
             "name": "launch site",
         }
     )
+    x_range, y_range = _frame(traces)
     zones = {
-        "data": traces,
+        "data": plots.feature_traces_local(features) + traces,
         "layout": {
             "title": {"text": "Green zone and mean landing point through the day"},
-            "xaxis": {"title": {"text": "km east"}, "zeroline": True},
-            "yaxis": {"title": {"text": "km north"}, "scaleanchor": "x", "zeroline": True},
+            # framed on the site and the day's green zones (features may reach far out:
+            # zoom out to see them all)
+            "xaxis": {"title": {"text": "km east"}, "zeroline": True, "range": x_range},
+            "yaxis": {
+                "title": {"text": "km north"},
+                "scaleanchor": "x",
+                "zeroline": True,
+                "range": y_range,
+            },
             "legend": {"orientation": "h"},
             "margin": {"t": 50, "r": 20, "b": 50, "l": 60},
         },
@@ -154,10 +169,18 @@ def window_figures(answer: WindowAnswer) -> dict[str, Any]:
     return {"timeline": timeline, "window_zones": zones}
 
 
-def window_page_data(answer: WindowAnswer) -> dict[str, Any]:
+def _frame(traces: Sequence[Mapping[str, Any]]) -> tuple[list[float], list[float]]:
+    """Axis ranges (km) around the given traces and the site, padded by a quarter."""
+    xs = [0.0] + [float(x) for t in traces for x in t.get("x", []) if x is not None]
+    ys = [0.0] + [float(y) for t in traces for y in t.get("y", []) if y is not None]
+    pad = max(0.5, 0.25 * max(max(xs) - min(xs), max(ys) - min(ys)))
+    return [min(xs) - pad, max(xs) + pad], [min(ys) - pad, max(ys) + pad]
+
+
+def window_page_data(answer: WindowAnswer, plan: Plan) -> dict[str, Any]:
     return {
         "window": answer.model_dump(mode="json"),
-        "figures": window_figures(answer),
+        "figures": window_figures(answer, features_local(plan)),
     }
 
 
@@ -293,7 +316,7 @@ async def window_form(request: Request, settings: SettingsDep, runner: RunnerDep
     except ServiceUnavailable as exc:
         error = FieldError("service", str(exc))
         return _page(request, "wind_window.html", {"window": None}, echo, [error])
-    return _page(request, "wind_window.html", window_page_data(answer), echo)
+    return _page(request, "wind_window.html", window_page_data(answer, plan), echo)
 
 
 def _hours_from(text: str) -> list[tuple[datetime, Wind]]:

@@ -93,7 +93,7 @@ def test_window_timeline_and_zones(server: str, tablet: RecordedPage) -> None:
     )
     assert statuses == ["status-go"] * 3 + ["status-no_go"] * 3  # 10-12Z go, 13-15Z over 20 mph
     assert page.locator("#plot-timeline .bars .point").count() == 6
-    assert page.locator("#plot-window-zones .scatterlayer .trace").count() == 6 + 2
+    assert page.locator("#plot-window-zones .scatterlayer .trace").count() == 1 + 6 + 2
     tablet.screenshot("window-800x1280.png")
     assert tablet.outside_requests() == []
     # plotly adds a <style> for its mode bar, which the CSP blocks (static/vendor/plotly.css

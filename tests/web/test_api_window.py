@@ -133,7 +133,9 @@ def test_window_page(mocked: TestClient, site_plan: dict[str, Any]) -> None:
     )
     timeline = figures["timeline"]["data"]
     assert timeline[1]["y"] == [20.0] * 24  # the limit line
-    assert len(figures["window_zones"]["data"]) == 24 + 2  # 24 green outlines, path, site
+    roles = [t.get("meta", {}).get("role") for t in figures["window_zones"]["data"]]
+    assert roles.count("feature") == 1  # the granted parcel under the zones
+    assert len(roles) == 1 + 24 + 2  # the parcel, 24 green outlines, the landing path, site
     bad = mocked.post("/window", data={**form, "date": ""})
     assert bad.status_code == 422 and "give the day of the launch" in bad.text
 
