@@ -22,15 +22,30 @@ def _schema(path: Path) -> list[tuple[str, str, str]]:
     return [(t, n, " ".join((s or "").split())) for t, n, s in rows]
 
 
+FROZEN = Path(__file__).resolve().parents[1] / "fixtures" / "store"
+
+
 def _old_database(path: Path, version: int) -> None:
-    """A file as a program of schema ``version`` left it, with a row in what existed."""
-    conn = connect(path)
-    migrate(conn, target=version)
+    """A file as the released program of schema ``version`` left it (from the frozen
+    schema in tests/fixtures/store, not from today's MIGRATIONS), with rows in it."""
+    conn = sqlite3.connect(path, isolation_level=None)
+    if version > 0:
+        conn.executescript((FROZEN / f"schema_v{version}.sql").read_text())
     if version >= 1:
-        conn.execute(
-            "INSERT INTO motors VALUES ('m1', 'K400', 'K400 54 400 0 1 2 X\n0.1 10\n1 0\n', 't0')"
+        conn.execute("INSERT INTO motors VALUES ('m1', 'K400', ?, 't0')", (ENG,))
+    if version >= 2:
+        conn.executescript(
+            """
+            INSERT INTO plans VALUES ('p1', 'old plan', '{"rocket": {}}', 't1', NULL, NULL);
+            INSERT INTO assessments VALUES ('a1', 'p1', '{}', 'F214', NULL, NULL, NULL, '{}',
+                '{"decision": {"status": "go"}}', 'go', 7, 'old-model', 't2');
+            INSERT INTO decisions VALUES ('d1', 'a1', 'go', 'A', 'RSO', '', NULL, 't3');
+            """
         )
     conn.close()
+
+
+ENG = "K400 54 400 0 1 2 X\n0.1 10\n1 0\n"
 
 
 def test_there_is_more_than_one_version() -> None:
@@ -38,7 +53,18 @@ def test_there_is_more_than_one_version() -> None:
     assert LATEST >= 2
 
 
-@pytest.mark.parametrize("version", range(LATEST))
+@pytest.mark.parametrize("version", range(1, LATEST + 1))
+def test_released_steps_are_never_edited(tmp_path: Path, version: int) -> None:
+    """Today's steps up to ``version`` give exactly the frozen schema of that release. A
+    schema change without a new step (or an edit of a released one) fails here."""
+    built = tmp_path / "built.sqlite3"
+    migrate(connect(built), target=version)
+    frozen = tmp_path / "frozen.sqlite3"
+    _old_database(frozen, version)
+    assert _schema(built) == _schema(frozen)
+
+
+@pytest.mark.parametrize("version", range(LATEST + 1))
 def test_migrates_from_every_earlier_version(tmp_path: Path, version: int) -> None:
     old = tmp_path / f"v{version}.sqlite3"
     _old_database(old, version)
@@ -51,7 +77,12 @@ def test_migrates_from_every_earlier_version(tmp_path: Path, version: int) -> No
     Store.open(fresh)
     assert _schema(old) == _schema(fresh)
     if version >= 1:
-        assert store.get_motor("m1") == "K400 54 400 0 1 2 X\n0.1 10\n1 0\n"
+        assert store.get_motor("m1") == ENG
+    if version >= 2:
+        assert store.get_plan("p1") is not None
+        assert [d.id for d in store.list_decisions("p1")] == ["d1"]
+        row = store.get_assessment("a1")
+        assert row is not None and row.seed == 7 and row.model_version == "old-model"
     # The migrated file takes the newest writes.
     plan = store.add_plan("after migration", {"rocket": {}, "flight": {}})
     assert store.get_plan(plan.id) is not None
