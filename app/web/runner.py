@@ -9,6 +9,7 @@ Each admitted job has a time budget; past it the caller gets :class:`TimedOut` (
 from __future__ import annotations
 
 import asyncio
+import os
 import threading
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
@@ -26,12 +27,29 @@ class TimedOut(RuntimeError):
     """A simulation ran past the per-request time budget."""
 
 
+# Simulation threads run at a lower CPU priority than the event loop's thread, so that on a
+# busy laptop /healthz and page loads are scheduled ahead of the Monte Carlo (measured with
+# benchmarks/load.py; see README, "Service limits and security").
+SIM_NICENESS = 10
+
+
+def _lower_priority() -> None:
+    """Lower this worker thread's priority (Linux: a thread is a task with its own nice)."""
+    if hasattr(os, "setpriority"):
+        try:
+            os.setpriority(os.PRIO_PROCESS, threading.get_native_id(), SIM_NICENESS)
+        except OSError:
+            pass  # not allowed here: the work still runs, at the usual priority
+
+
 class SimulationRunner:
     def __init__(self, workers: int, queue_size: int, timeout_s: float) -> None:
         self.workers = workers
         self.capacity = workers + queue_size
         self.timeout_s = timeout_s
-        self._pool = ThreadPoolExecutor(max_workers=workers, thread_name_prefix="sim")
+        self._pool = ThreadPoolExecutor(
+            max_workers=workers, thread_name_prefix="sim", initializer=_lower_priority
+        )
         self._admitted = 0
         self._lock = threading.Lock()
 

@@ -3,8 +3,11 @@ sample cap (422), and /healthz answering while every simulation slot is busy."""
 
 from __future__ import annotations
 
+import asyncio
 import concurrent.futures
+import os
 import socket
+import threading
 import time
 from typing import Any
 from urllib.parse import urlsplit
@@ -15,7 +18,7 @@ from fastapi import FastAPI
 from fastapi.testclient import TestClient
 
 from app.config import Settings
-from app.web.runner import SimulationRunner
+from app.web.runner import SIM_NICENESS, SimulationRunner
 from tests.ops.conftest import assert_error_shape, live_server, route_paths
 
 MB = 1_000_000
@@ -197,3 +200,18 @@ def test_samples_over_the_api_cap_are_422(
         assert r.status_code == 422, (path, r.text)
         assert_error_shape(r.json())
         assert [e["field"] for e in r.json()["errors"]] == ["simulation.samples"]
+
+
+def test_simulation_threads_run_below_the_event_loop() -> None:
+    main = os.getpriority(os.PRIO_PROCESS, threading.get_native_id())
+    runner = SimulationRunner(1, 1, 10.0)
+    try:
+        with concurrent.futures.ThreadPoolExecutor(1) as pool:
+
+            def in_worker() -> int:
+                return os.getpriority(os.PRIO_PROCESS, threading.get_native_id())
+
+            niceness = pool.submit(asyncio.run, runner.run(in_worker)).result(timeout=10)
+    finally:
+        runner.shutdown()
+    assert niceness == max(main, SIM_NICENESS)
