@@ -26,10 +26,11 @@ from app.schemas.plan import Plan, Wind
 from app.schemas.window import WindowAnswer
 from app.services import wind as wind_service
 from app.services import window as window_service
+from app.store import Store
 from app.web.api.wind import ForecastAnswer, forecast_transport
 from app.web.api.window import assess_hours
 from app.web.auth import check_page_write, render_form_page
-from app.web.deps import RunnerDep, SettingsDep, check_sample_cap
+from app.web.deps import RunnerDep, SettingsDep, StoreDep, check_sample_cap
 from app.web.errors import field_errors_from_pydantic
 from app.web.results import features_local
 
@@ -252,8 +253,14 @@ def wind_page(request: Request) -> Response:
     return _page(request, "wind_parse.html", parse_page_data(), {"format": "f214"})
 
 
+def _saved_plans(store: Store, limit: int = 10) -> list[dict[str, str]]:
+    """The newest saved plans, for the "assess with this wind" buttons."""
+    rows = sorted(store.list_plans(), key=lambda r: r.created_at, reverse=True)[:limit]
+    return [{"id": r.id, "name": r.name} for r in rows]
+
+
 @router.post("/wind", response_class=Response)
-async def wind_parse_form(request: Request, settings: SettingsDep) -> Response:
+async def wind_parse_form(request: Request, settings: SettingsDep, store: StoreDep) -> Response:
     form = await request.form()
     check_page_write(request, form, login=False)
     echo = {k: _text(form, k) for k in ("format", "text", "station", "date")}
@@ -270,7 +277,10 @@ async def wind_parse_form(request: Request, settings: SettingsDep) -> Response:
         )
     except PlanError as exc:
         return _page(request, "wind_parse.html", parse_page_data(), echo, exc.errors)
-    return _page(request, "wind_parse.html", parse_page_data(wind), echo)
+    data = parse_page_data(wind)
+    if not _wants_json(request):
+        data["saved_plans"] = await run_in_threadpool(_saved_plans, store)
+    return _page(request, "wind_parse.html", data, echo)
 
 
 # -- the launch window ---------------------------------------------------------------------

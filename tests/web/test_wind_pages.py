@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import html
 import re
 from pathlib import Path
 
@@ -73,3 +74,25 @@ def test_json_twin(client: TestClient) -> None:
 def test_form_without_csrf_is_refused(client: TestClient) -> None:
     page = client.post("/wind", data={"format": "f214", "text": "24 270 45"})
     assert page.status_code in (400, 403)
+
+
+def test_assess_a_saved_plan_with_the_parsed_wind(client: TestClient, plan: dict) -> None:  # type: ignore[type-arg]
+    saved = client.post("/api/v1/plans?name=Field%20day", json=plan)
+    assert saved.status_code == 201, saved.text
+    plan_id = saved.json()["id"]
+    token = _csrf(client, "/wind")
+    text = (FIXTURES / "f214_bristol.txt").read_text()
+    page = client.post("/wind", data={"csrf_token": token, "format": "f214", "text": text})
+    form = re.search(
+        rf'<form method="post" action="/plans/{plan_id}/assessments".*?</form>', page.text, re.S
+    )
+    assert form, "a button to assess the saved plan with this wind"
+    fields = dict(re.findall(r'<input type="hidden" name="(\w+)" value="([^"]*)"', form.group(0)))
+    assert fields["wind_format"] == "json"
+    fields = {k: html.unescape(v) for k, v in fields.items()}
+    fields["launch_time"] = "2026-06-13T11:00"
+    result = client.post(f"/plans/{plan_id}/assessments", data=fields, follow_redirects=True)
+    assert result.status_code == 200, result.text[:2000]
+    record = client.get(f"/api/v1/plans/{plan_id}/record").json()
+    [assessment] = record["assessments"]
+    assert assessment["wind_source"] == "F214 text, 6 levels, valid 09-15 UTC 2026-06-13"
