@@ -60,7 +60,16 @@ def test_change_the_wind_submit_and_see_the_decision_and_zones(
     new_row.locator("input[name^=wind_altitude_]").fill("30000")
     new_row.locator("input[name^=wind_direction_]").fill("45")
     new_row.locator("input[name^=wind_speed_]").fill("45")
+    # the unit choice relabels the column; back to kt before submitting
+    page.select_option("#f-wind_speed_unit", "ms")
+    assert page.locator("th .js-speed-unit").inner_text() == "(m/s)"
     page.select_option("#f-wind_speed_unit", "kt")
+    assert page.locator("th .js-speed-unit").inner_text() == "(kt)"
+    # a row can be removed: add a spare one and take it away again
+    rows = page.locator("#wind-rows tr").count()
+    page.click("#add-wind-row")
+    page.locator("#wind-rows tr").last.locator(".js-remove-row").click()
+    assert page.locator("#wind-rows tr").count() == rows
     _submit(page)
 
     page.wait_for_selector("#plot-zones[data-rendered=true]", timeout=PLOT_TIMEOUT_MS)
@@ -157,3 +166,22 @@ def test_map_view_draws_the_tile_map_when_tiles_load(server: str, desktop: Recor
     assert view == "map", map_page.locator("#map-status").inner_text()
     assert tile_requests, "the map page asked for tiles"
     RecordedPage(map_page).screenshot("map-tiles-1366x768.png")
+
+
+def test_results_print_as_an_a4_data_pack(server: str, desktop: RecordedPage) -> None:
+    page = desktop.page
+    page.goto(server + "/")
+    _submit(page)
+    page.wait_for_selector("#plot-landing[data-rendered=true]", timeout=PLOT_TIMEOUT_MS)
+    page.emulate_media(media="print")
+    page.evaluate("window.dispatchEvent(new Event('beforeprint'))")
+    page.wait_for_timeout(500)
+    assert not page.locator(".actions").first.is_visible()  # no buttons on paper
+    assert page.locator("#decision").is_visible()
+    assert "seed 1" in page.locator(".provenance").inner_text()
+    width = page.evaluate("document.querySelector('#plot-zones .main-svg').getAttribute('width')")
+    assert int(float(width)) == 675  # redrawn at the print width, not the screen's
+    pdf = desktop.screenshot("results-print-1366x768.png").with_suffix(".pdf")
+    page.pdf(path=str(pdf), format="A4", print_background=True)
+    assert pdf.stat().st_size > 20_000
+    assert desktop.outside_requests() == []
