@@ -346,9 +346,18 @@ class Store:
         path = Path(path)
         if path.parent and not path.parent.exists():
             path.parent.mkdir(parents=True, exist_ok=True)
-        conn = connect(path)
+        conn: sqlite3.Connection | None = None
         try:
+            conn = connect(path)
             mode = conn.execute("PRAGMA journal_mode = WAL").fetchone()[0]
+        except sqlite3.Error as exc:
+            if conn is not None:
+                conn.close()
+            raise StoreError(
+                f"cannot use {path} as the database ({exc}): it is not an RSO Planner "
+                "database, or it is damaged or unreadable; set RSO_DB_PATH to another file"
+            ) from exc
+        try:
             if str(mode).lower() != "wal":
                 raise StoreError(f"cannot switch {path} to WAL mode (got {mode!r})")
             migrate(conn)

@@ -119,3 +119,10 @@ def test_a_failing_step_leaves_the_previous_version_whole(
     monkeypatch.undo()
     assert schema_version(sqlite3.connect(path)) == LATEST
     assert "half_done" not in {name for _, name, _ in _schema(path)}
+
+
+def test_a_file_that_is_not_a_database_is_named_clearly(tmp_path: Path) -> None:
+    path = tmp_path / "notes.sqlite3"
+    path.write_text("shopping list: motors, igniters, batteries\n" * 200)
+    with pytest.raises(StoreError, match="not an RSO Planner database"):
+        Store.open(path)
