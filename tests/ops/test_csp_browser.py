@@ -1,0 +1,51 @@
+"""The Content-Security-Policy in a real headless chromium: the results page, with its Plotly
+charts, draws under the policy, and the only thing the policy blocks is the <style> element
+Plotly adds for its mode bar (no script, no eval, nothing from another origin)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import pytest
+from fastapi import FastAPI
+
+from tests.ops.conftest import live_server, route_paths
+
+CHROMIUM = Path("/usr/bin/chromium")
+LAUNCH_ARGS = ["--no-sandbox", "--disable-gpu", "--disable-background-networking"]
+RECORD_VIOLATIONS = """
+window.__csp = [];
+document.addEventListener('securitypolicyviolation', (e) => window.__csp.push({
+  directive: e.effectiveDirective, blocked: e.blockedURI, sample: e.sample,
+}));
+"""
+
+
+@pytest.mark.browser
+def test_results_page_under_the_policy(ops_app: FastAPI) -> None:
+    if not CHROMIUM.exists():
+        pytest.skip("Debian's chromium is not installed at /usr/bin/chromium")
+    if "/assess" not in route_paths(ops_app):
+        pytest.skip("no results page (POST /assess) yet")
+    from playwright.sync_api import sync_playwright
+
+    with live_server(ops_app) as base, sync_playwright() as pw:
+        browser = pw.chromium.launch(executable_path=str(CHROMIUM), args=LAUNCH_ARGS)
+        try:
+            page = browser.new_page()
+            page.add_init_script(RECORD_VIOLATIONS)
+            errors: list[str] = []
+            page.on("pageerror", lambda exc: errors.append(str(exc)))
+            page.goto(base + "/")
+            page.locator("button.primary").first.click()
+            page.wait_for_selector("#plot-zones[data-rendered=true]", timeout=60_000)
+            assert page.locator("#plot-zones .scatterlayer .trace").count() > 0
+            violations: list[dict[str, Any]] = page.evaluate("window.__csp")
+        finally:
+            browser.close()
+    assert errors == [], errors  # no script broke (an eval blocked by the CSP would throw)
+    directives = {v["directive"] for v in violations}
+    # Plotly's mode-bar <style> element is the one thing blocked (it carries on without it).
+    assert directives <= {"style-src-elem"}, violations
+    assert all(v["blocked"] in ("inline", "") for v in violations), violations
