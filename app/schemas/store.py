@@ -107,7 +107,8 @@ class DecisionOut(BaseModel):
 
 
 class RecordOut(BaseModel):
-    """A plan's record, oldest first; ``current`` is the decision nothing supersedes."""
+    """A plan's record, oldest first. ``current_decision`` is the one in force: the latest
+    (a change of mind names what it supersedes, but the latest word counts either way)."""
 
     plan: PlanSummary
     assessments: list[AssessmentSummary]

@@ -143,13 +143,12 @@ def record(store: Store, plan_id: str) -> RecordOut:
     decisions = store.list_decisions(plan_id)
     superseded_by = {d.supersedes: d.id for d in decisions if d.supersedes is not None}
     outs = [decision_out(d, superseded_by.get(d.id)) for d in decisions]
-    current = [d for d in outs if d.superseded_by is None]
     return RecordOut(
         plan=plan_summary(plan),
         assessments=[assessment_summary(a) for a in store.list_assessments(plan_id)],
         decisions=outs,
-        # The latest decision nothing supersedes is the one in force.
-        current_decision=current[-1] if current else None,
+        # The latest decision is the one in force (nothing can have superseded it yet).
+        current_decision=outs[-1] if outs else None,
     )
 
 
