@@ -160,8 +160,10 @@ def _list_rows(block: str, first_line: int, notes: list[str]) -> list[RawLevel]:
         line_no = first_line + offset - 1
         if columns is None:
             if all(re.search(rf"\b{n}\b", line) for n in _LIST_NEEDS):
+                # a column is named by the word right-aligned at its end
                 columns = {
-                    m.group(0): (m.end() - 1) // COLUMN_WIDTH for m in re.finditer(r"\S+", line)
+                    m.group(0): (m.end() - 1) // COLUMN_WIDTH
+                    for m in re.finditer(r"[A-Za-z]+", line)
                 }
             continue
         stripped = line.strip()
