@@ -36,7 +36,7 @@ from app.web.errors import error_body, field_errors_from_pydantic
 from app.web.results import Results, build_results, zones_download
 from app.web.runner import Busy, TimedOut
 from app.web.templating import render
-from app.web.vendor import plotly_css
+from app.web.vendor import maplibre_style, plotly_css
 
 log = logging.getLogger("rso_planner")
 router = APIRouter(tags=["pages"])
@@ -48,7 +48,7 @@ MAP_PAGE_CSP = "; ".join(
     [
         "default-src 'self'",
         "script-src 'self'",
-        "style-src 'self' 'unsafe-inline'",
+        "style-src 'self'",
         f"img-src 'self' data: blob: {TILE_HOST}",
         f"connect-src 'self' {TILE_HOST}",
         "worker-src 'self' blob:",
@@ -330,6 +330,16 @@ def plotly_stylesheet() -> Response:
     """plotly.js's base styles as a stylesheet (its own <style> injection breaks the CSP)."""
     return Response(
         plotly_css(), media_type="text/css", headers={"Cache-Control": "public, max-age=86400"}
+    )
+
+
+@router.get("/static/vendor/maplibre.css", include_in_schema=False)
+def maplibre_stylesheet() -> Response:
+    """The map library's styles from the same bundle (plotly.js would inject them inline)."""
+    return Response(
+        maplibre_style()[1],
+        media_type="text/css",
+        headers={"Cache-Control": "public, max-age=86400"},
     )
 
 

@@ -41,3 +41,22 @@ def plotly_css() -> str:
     if len(rules) < 20:
         raise RuntimeError(f"only {len(rules)} plotly.js style rules found in the bundle")
     return "/* plotly.js base styles, from the installed package */\n" + "\n".join(rules) + "\n"
+
+
+_MAPLIBRE_STYLE = re.compile(
+    r'document\.getElementById\("([0-9a-f]{16,128})"\)\)\{var (\w+)=document\.createElement'
+    rf'\("style"\);\2\.id="\1",\2\.textContent=({_STRING})'
+)
+
+
+@lru_cache(maxsize=1)
+def maplibre_style() -> tuple[str, str]:
+    """(element id, CSS) of the map library's stylesheet inside the installed plotly.js.
+
+    plotly.js adds it as a <style> with that id unless an element with the id exists; the
+    pages link it as a stylesheet under the same id, so nothing inline is needed.
+    """
+    match = _MAPLIBRE_STYLE.search(plotly_js().read_text(encoding="utf-8"))
+    if match is None:
+        raise RuntimeError("cannot find the map stylesheet in the installed plotly.js bundle")
+    return match.group(1), _unquote(match.group(3))

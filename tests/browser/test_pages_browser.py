@@ -88,7 +88,8 @@ def test_change_the_wind_submit_and_see_the_decision_and_zones(
         page.wait_for_selector(f"#plot-{name}[data-rendered=true]", timeout=PLOT_TIMEOUT_MS)
     desktop.screenshot("results-1366x768.png")
     assert desktop.outside_requests() == []
-    assert not [e for e in desktop.console_errors if "Content Security Policy" not in e]
+    # nothing refused by the Content-Security-Policy, no script error
+    assert desktop.console_errors == []
 
 
 def test_a_bad_value_is_marked_and_kept(server: str, desktop: RecordedPage) -> None:

@@ -361,6 +361,7 @@ def test_map_view_is_opt_in_and_alone_may_reach_the_tile_host(client: TestClient
     assert map_page.status_code == 200
     csp = map_page.headers["content-security-policy"]
     assert "img-src 'self' data: blob: https://tile.openstreetmap.org" in csp
+    assert "style-src 'self';" in csp and "unsafe" not in csp
     data = json.loads(
         re.search(
             r'<script type="application/json" id="map-data">(.*?)</script>', map_page.text, re.S
@@ -382,6 +383,12 @@ def test_plotly_and_styles_are_served_from_the_installed_package(client: TestCli
     assert len(js.content) > 1_000_000
     css = client.get("/static/vendor/plotly.css")
     assert css.status_code == 200 and ".js-plotly-plot .plotly .main-svg" in css.text
+    maplibre = client.get("/static/vendor/maplibre.css")
+    assert maplibre.status_code == 200 and ".maplibregl-map" in maplibre.text
+    results = client.post("/assess", data=example_form()).text
+    # under the ids plotly.js looks for, so it injects no inline <style>
+    assert 'id="plotly.js-style-global" class="no-inline-styles"' in results
+    assert re.search(r'href="/static/vendor/maplibre.css" id="[0-9a-f]{64}"', results)
     for asset in ("app.css", "print.css", "form.js", "results.js", "map.js"):
         assert client.get(f"/static/{asset}").status_code == 200
     assert client.get("/static/../app/main.py").status_code == 404
