@@ -118,7 +118,7 @@ def render_form_page(
     request: Request, name: str, context: dict[str, Any], status_code: int = 200
 ) -> HTMLResponse:
     """Render a page whose forms carry ``csrf_token`` (put in the context here)."""
-    context = {**context, "csrf_token": csrf_token(request)}
+    context = {**context, "csrf_token": csrf_token(request), "login": login_data(request)}
     response = render(request, name, context, status_code)
     attach_csrf_cookie(request, response)
     return response

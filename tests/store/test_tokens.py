@@ -212,3 +212,9 @@ def test_serve_refuses_a_network_host_without_a_token(tmp_path: Any) -> None:
     )
     assert result.returncode != 0
     assert "RSO_API_TOKEN" in result.stderr and "0.0.0.0" in result.stderr
+
+
+def test_pages_say_a_login_is_needed(token_client: TestClient, app_client: TestClient) -> None:
+    page = token_client.get("/plans").text
+    assert 'id="login-notice"' in page and "/login?next=/plans" in page
+    assert 'id="login-notice"' not in app_client.get("/plans").text
