@@ -131,6 +131,8 @@ def parse_response(
     """Open-Meteo's JSON answer into one Wind per hour of ``day``."""
     try:
         hourly = data["hourly"]
+        if not isinstance(hourly, dict):
+            raise TypeError("hourly is not an object")
         times = [_hour(t) for t in hourly["time"]]
         elevation = float(data["elevation"])
     except (KeyError, TypeError, ValueError) as exc:
@@ -211,7 +213,11 @@ def _hour(text: str) -> datetime:
     return parsed.replace(tzinfo=UTC) if parsed.tzinfo is None else parsed.astimezone(UTC)
 
 
-def _check_units(units: dict[str, Any]) -> None:
+def _check_units(units: object) -> None:
+    if not isinstance(units, dict):
+        raise ServiceUnavailable(
+            f"the forecast answer's hourly_units is not an object; {MANUAL_PATHS}"
+        )
     for name, unit in units.items():
         if name.startswith("wind_speed") and unit not in ("m/s", "ms"):
             raise ServiceUnavailable(

@@ -164,3 +164,14 @@ def test_nan_is_taken_as_a_null() -> None:
 
     hours = _fetch(transport=httpx.MockTransport(nan))
     assert len(hours[14].wind.levels) == len(hours[13].wind.levels) - 1  # 14Z 10 m wind gone
+
+
+@pytest.mark.parametrize("part", ["hourly", "hourly_units"])
+def test_an_answer_of_the_wrong_shape_is_the_services_fault(part: str) -> None:
+    def wrong(request: httpx.Request) -> httpx.Response:
+        data = openmeteo_mock.recorded()
+        data[part] = ["not", "an", "object"]
+        return httpx.Response(200, json=data)
+
+    with pytest.raises(ServiceUnavailable, match="manual paths"):
+        _fetch(transport=httpx.MockTransport(wrong))
