@@ -270,3 +270,51 @@ def test_bad_airframe_and_launcher_are_refused() -> None:
         Airframe(1.0, 0.01, 0.5, np.array([0.0, 1.0, 0.5]), np.array([0.5, 0.6, 0.7]))
     with pytest.raises(ModelInputError, match="thrust"):
         simulate([0.0], vacuum())
+
+
+def test_agrees_with_scipy_on_a_powered_flight_with_drag() -> None:
+    """An independent integration: the same equations in 2-D (range, height) written here
+    and solved by scipy's DOP853 at tight tolerance, piece by piece between thrust points."""
+    from scipy.integrate import solve_ivp
+
+    atmosphere = Atmosphere()
+    curve = k450()
+    dry, area, cd, v0, theta = 3.0, AREA_54MM, 0.5, 30.0, np.radians(10.0)
+    total = curve.total_impulse_ns
+
+    def rhs(t: float, y: np.ndarray) -> np.ndarray:
+        x, z, vx, vz = y
+        burnt = np.interp(t, curve.time_s, curve._cumulative) / total
+        mass = dry + curve.propellant_mass_kg * (1.0 - burnt)
+        thrust = np.interp(t, curve.time_s, curve.thrust_n, right=0.0)
+        speed = np.hypot(vx, vz)
+        rho = float(atmosphere.density(z))
+        drag = 0.5 * rho * cd * area * speed / mass
+        push = thrust / mass / speed
+        return np.array([vx, vz, (push - drag) * vx, (push - drag) * vz - G])
+
+    def ground(t: float, y: np.ndarray) -> float:
+        return float(y[1])
+
+    def summit(t: float, y: np.ndarray) -> float:
+        return float(y[3])
+
+    ground.terminal = True  # type: ignore[attr-defined]
+    ground.direction = -1  # type: ignore[attr-defined]
+    summit.direction = -1  # type: ignore[attr-defined]
+    y = np.array([0.0, 0.0, v0 * np.sin(theta), v0 * np.cos(theta)])
+    top = 0.0
+    nodes = [*curve.time_s, 400.0]
+    for t0, t1 in zip(nodes, nodes[1:], strict=False):
+        sol = solve_ivp(
+            rhs, (t0, t1), y, method="DOP853", rtol=1e-11, atol=1e-9, events=(ground, summit)
+        )
+        if sol.y_events[1].size:
+            top = float(sol.y_events[1][0][1])
+        if sol.status == 1:
+            impact_x = float(sol.y_events[0][0][0])
+            break
+        y = sol.y[:, -1]
+    r = simulate([10.0], Airframe(dry, area, cd), thrust=curve, launch=Launch(initial_speed_ms=v0))
+    assert r.range_m[0] == pytest.approx(impact_x, rel=2e-6)  # default steps: 7e-7
+    assert r.apogee_m_agl[0] == pytest.approx(top, rel=1e-6)
