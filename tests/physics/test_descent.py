@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given
+from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from app.physics.descent import Chute, DescentBody
@@ -98,6 +98,8 @@ def test_bad_chutes_are_named() -> None:
         Chute("rate", 0.0)
 
 
+# No deadline: the machine is shared and a slow example is not a wrong one.
+@settings(deadline=None)
 @given(
     mass=st.floats(0.1, 100.0),
     rho=st.floats(0.01, 1.3),

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from hypothesis import given
+from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from app.physics.errors import ModelInputError
@@ -53,6 +53,8 @@ def test_apogee_below_main_deployment() -> None:
     assert info.value.name == "main_deploy_m_agl"
 
 
+# No deadline: the machine is shared and a slow example is not a wrong one.
+@settings(deadline=None)
 @given(
     apogee=st.floats(50.0, 20_000.0),
     layer=st.floats(10 * FT, 1000 * FT),

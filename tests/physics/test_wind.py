@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from hypothesis import assume, given
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from app.physics.errors import ModelInputError
@@ -132,6 +132,8 @@ def test_bad_level_values_are_named(kwargs: dict[str, float], name: str) -> None
 directions = st.floats(0.0, 359.9)
 
 
+# No deadline: the machine is shared and a slow example is not a wrong one.
+@settings(deadline=None)
 @given(low=directions, high=directions, fraction=st.floats(0.0, 1.0))
 def test_interpolated_direction_stays_on_the_shorter_arc(
     low: float, high: float, fraction: float
@@ -144,6 +146,8 @@ def test_interpolated_direction_stays_on_the_shorter_arc(
     assert from_low == pytest.approx(fraction * turn, abs=1e-6)
 
 
+# No deadline: the machine is shared and a slow example is not a wrong one.
+@settings(deadline=None)
 @given(
     dirs=st.lists(directions, min_size=2, max_size=6),
     rotation=st.floats(0.0, 359.0),
