@@ -455,6 +455,9 @@ class _Collector:
 
 
 def _convert(spec: FormField, got: _Collector, mass_factor: float) -> Any:
+    if spec.required and not got.text(spec.name):
+        got.errors.append((spec.name, spec.path, "required"))
+        return None
     if spec.kind in ("text", "select"):
         return got.text(spec.name) or None
     if spec.kind == "datetime":
@@ -476,18 +479,23 @@ def _chute(chute: str, got: _Collector) -> dict[str, Any] | None:
     if way == "none":
         return None
     path = f"rocket.{chute}"
-    if way == "size":
-        return {
-            "diameter_m": got.number(f"{chute}_diameter_in", f"{path}.diameter_m", INCH),
-            "cd": got.number(f"{chute}_cd", f"{path}.cd"),
-        }
-    if way in ("rate", "sea_level_rate"):
-        key = "descent_rate_ms" if way == "rate" else "sea_level_descent_rate_ms"
-        return {key: got.number(f"{chute}_rate_fps", f"{path}.{key}", FT)}
-    if way == "cd_area":
-        return {"cd_area_m2": got.number(f"{chute}_cd_area_sqft", f"{path}.cd_area_m2", FT**2)}
-    got.errors.append((f"{chute}_way", path, f"unknown way {way!r}"))
-    return None
+    fields = {
+        "size": (("diameter_in", "diameter_m", INCH), ("cd", "cd", 1.0)),
+        "rate": (("rate_fps", "descent_rate_ms", FT),),
+        "sea_level_rate": (("rate_fps", "sea_level_descent_rate_ms", FT),),
+        "cd_area": (("cd_area_sqft", "cd_area_m2", FT**2),),
+    }.get(way)
+    if fields is None:
+        got.errors.append((f"{chute}_way", path, f"unknown way {way!r}"))
+        return None
+    out = {}
+    for suffix, key, factor in fields:
+        name = f"{chute}_{suffix}"
+        if not got.text(name):
+            # Say it in the form's words, on the field, not the plan's "give one way".
+            got.errors.append((name, f"{path}.{key}", "required for this way (or choose none)"))
+        out[key] = got.number(name, f"{path}.{key}", factor)
+    return out
 
 
 def wind_rows_in(values: Iterable[str]) -> list[int]:
@@ -637,8 +645,11 @@ def plan_from_form(
         parsed_paths = {path for _n, path, _m in parse_errors}
         # A field that could not be read is left out of the data; pydantic would then call
         # it "required", which is not the user's problem: keep our own message.
+        # The same for a block left empty by such fields (a parachute without its numbers).
         errors += [
-            e for e in field_errors_from_pydantic(exc.errors()) if e.field not in parsed_paths
+            e
+            for e in field_errors_from_pydantic(exc.errors())
+            if not any(p == e.field or p.startswith(e.field + ".") for p in parsed_paths)
         ]
     if errors or plan is None:
         raise FormInvalid(state_with_errors(values, rows, errors), errors)

@@ -258,7 +258,7 @@ def test_bad_value_comes_back_kept_marked_and_explained(client: TestClient) -> N
         ({"site_lat": "51.4"}, "site_lon", "missing"),
         ({"site_lat": "95", "site_lon": "1"}, "site_lat", "less than or equal to 90"),
         ({"sim_samples": "2.5"}, "sim_samples", "whole number"),
-        ({"main_way": "size", "main_cd": ""}, "main_cd", "missing"),
+        ({"main_way": "size", "main_cd": ""}, "main_cd", "required for this way"),
         ({"wind_direction_1": ""}, "wind_direction_1", "required"),
         ({"flight_launch_time": "tomorrow"}, "flight_launch_time", "YYYY-MM-DD"),
         ({"features_geojson": "{not json"}, "features_geojson", "not valid JSON"),
@@ -521,3 +521,12 @@ def test_wind_validity_reaches_the_plan() -> None:
     assert parsed.wind is not None and parsed.wind.valid_from is not None
     assert parsed.wind.valid_from.isoformat() == "2026-06-13T06:00:00+00:00"
     assert parsed.wind.valid_to is not None and parsed.wind.valid_to.hour == 12
+
+
+def test_an_empty_submission_names_each_required_field_in_form_words(client: TestClient) -> None:
+    response = client.post("/assess", data={})
+    assert response.status_code == 422
+    for name in ("site_elevation_ft", "rocket_mass", "flight_apogee_ft", "main_diameter_in"):
+        assert 'aria-invalid="true"' in field_tag(response.text, name), name
+        assert "required" in error_text(response.text, name)
+    assert "diameter_m and cd" not in response.text  # no plan-speak for an empty parachute
