@@ -290,6 +290,8 @@ def _warnings(
             f"{energy_j:,.0f} J is above {TOUCHDOWN_ENERGY_NOTE_J:.0f} J (safety note: about "
             f"20 J can fracture a skull)"
         )
+    if plan.rocket.main is not None and not np.any(layers.under_main):
+        out.append("flight.main_deploy_m_agl is 0: the main never opens before touchdown")
     if plan.rocket.main is None and plan.flight.main_deploy_m_agl is not None:
         out.append("flight.main_deploy_m_agl is not used: the rocket has no main parachute")
     if errors.kind == "layer":

@@ -162,3 +162,11 @@ def test_summary_reads_the_answer(plan: dict[str, Any]) -> None:
         f"{answer.mean_landing.range_m:.0f} m at {answer.mean_landing.bearing_deg:.0f} deg" in text
     )
     assert "99.7% ellipse" in text and "Warning: site + apogee" in text
+
+
+def test_main_deployed_at_the_ground_never_opens(plan: dict[str, Any]) -> None:
+    plan["flight"]["main_deploy_m_agl"] = 0.0
+    answer = _run(plan)
+    assert not any(layer.under_main for layer in answer.descent.profile)
+    assert any("never opens" in w for w in answer.warnings), answer.warnings
+    assert answer.descent.touchdown_speed_ms > 20.0
