@@ -102,17 +102,27 @@ class ThrustCurve:
     def max_thrust_n(self) -> float:
         return float(self.thrust_n.max())
 
-    def thrust_at(self, time_s: float) -> float:
-        return float(np.interp(time_s, self.time_s, self.thrust_n, right=0.0))
+    def thrust_n_at(self, time_s: npt.ArrayLike) -> FloatArray:
+        """Thrust at times from ignition (linear between points, 0 after the last)."""
+        t = np.asarray(time_s, dtype=np.float64)
+        result: FloatArray = np.interp(t, self.time_s, self.thrust_n, right=0.0)
+        return result
 
-    def burnt_fraction_at(self, time_s: float) -> float:
-        """Impulse delivered by ``time_s`` over the total impulse (piecewise-linear thrust:
-        the exact integral is quadratic between points; linear interpolation of the
-        cumulative trapezoid is within the step error and keeps mass monotonic)."""
-        return float(
-            np.interp(time_s, self.time_s, self._cumulative, right=self._cumulative[-1])
-            / self._cumulative[-1]
-        )
+    def impulse_ns_at(self, time_s: npt.ArrayLike) -> FloatArray:
+        """Impulse delivered by each time: the exact integral of the piecewise-linear thrust
+        (quadratic inside an interval), so the mass burns off exactly with the impulse."""
+        t = np.clip(np.asarray(time_s, dtype=np.float64), 0.0, self.burn_time_s)
+        k = np.clip(np.searchsorted(self.time_s, t, side="right") - 1, 0, self.time_s.size - 2)
+        dt = t - self.time_s[k]
+        slope = (self.thrust_n[k + 1] - self.thrust_n[k]) / (self.time_s[k + 1] - self.time_s[k])
+        result: FloatArray = self._cumulative[k] + self.thrust_n[k] * dt + 0.5 * slope * dt * dt
+        return result
+
+    def propellant_kg_at(self, time_s: npt.ArrayLike) -> FloatArray:
+        """Propellant left: m_p (1 - I(t) / I_total)."""
+        burnt = self.impulse_ns_at(time_s) / self.total_impulse_ns
+        result: FloatArray = self.propellant_mass_kg * (1.0 - burnt)
+        return result
 
 
 @dataclass(frozen=True)
@@ -240,11 +250,8 @@ class _Model:
         angle its own time)."""
         if self.thrust is None:
             return np.full_like(time_s, self.airframe.dry_mass_kg), np.zeros_like(time_s)
-        tc = self.thrust
-        burnt = np.interp(time_s, tc.time_s, tc._cumulative) / tc.total_impulse_ns
-        mass = self.airframe.dry_mass_kg + tc.propellant_mass_kg * (1.0 - burnt)
-        thrust: FloatArray = np.interp(time_s, tc.time_s, tc.thrust_n, right=0.0)
-        return mass, thrust
+        mass = self.airframe.dry_mass_kg + self.thrust.propellant_kg_at(time_s)
+        return mass, self.thrust.thrust_n_at(time_s)
 
     def air_velocity(self, z: FloatArray, v: FloatArray) -> FloatArray:
         if self.wind is None:
@@ -463,9 +470,8 @@ def liftoff_time_s(
     cos_g = g_ms2 * np.cos(np.radians(angle_deg))
 
     def excess(t: FloatArray) -> FloatArray:
-        burnt = np.interp(t, thrust.time_s, thrust._cumulative) / thrust.total_impulse_ns
-        mass = dry_mass_kg + thrust.propellant_mass_kg * (1.0 - burnt)
-        result: FloatArray = np.interp(t, thrust.time_s, thrust.thrust_n) - mass * cos_g
+        mass = dry_mass_kg + thrust.propellant_kg_at(t)
+        result: FloatArray = thrust.thrust_n_at(t) - mass * cos_g
         return result
 
     nodes = thrust.time_s

@@ -239,6 +239,17 @@ def test_the_vectorised_angles_match_single_flights() -> None:
         assert alone.apogee_m_agl[0] == pytest.approx(together.apogee_m_agl[i], rel=1e-5)
 
 
+def test_impulse_is_the_exact_integral_of_the_curve() -> None:
+    curve = ThrustCurve(np.array([0.0, 1.0, 3.0]), np.array([0.0, 100.0, 50.0]), 2.0)
+    # 0-1 s: 50 t^2; 1-3 s: 50 + 100 (t-1) - 12.5 (t-1)^2
+    np.testing.assert_allclose(
+        curve.impulse_ns_at([0.0, 0.5, 1.0, 2.0, 3.0, 9.0]),
+        [0.0, 12.5, 50.0, 137.5, 200.0, 200.0],
+    )
+    assert curve.total_impulse_ns == 200.0
+    np.testing.assert_allclose(curve.propellant_kg_at([0.0, 1.0, 3.0]), [2.0, 1.5, 0.0])
+
+
 def test_liftoff_time_is_where_thrust_meets_weight() -> None:
     curve = ThrustCurve(np.array([0.0, 1.0]), np.array([0.0, 100.0]), 0.0)
     t = liftoff_time_s(curve, 5.0, np.array([0.0, 60.0]), G)
@@ -284,7 +295,10 @@ def test_agrees_with_scipy_on_a_powered_flight_with_drag() -> None:
 
     def rhs(t: float, y: np.ndarray) -> np.ndarray:
         x, z, vx, vz = y
-        burnt = np.interp(t, curve.time_s, curve._cumulative) / total
+        # the impulse so far, integrated here by the trapezoid of the exact linear pieces
+        ts = np.append(curve.time_s[curve.time_s < t], min(t, curve.burn_time_s))
+        fs = np.interp(ts, curve.time_s, curve.thrust_n)
+        burnt = float(np.sum(0.5 * (fs[1:] + fs[:-1]) * np.diff(ts))) / total
         mass = dry + curve.propellant_mass_kg * (1.0 - burnt)
         thrust = np.interp(t, curve.time_s, curve.thrust_n, right=0.0)
         speed = np.hypot(vx, vz)
