@@ -260,3 +260,38 @@ def test_a_million_samples_stay_under_500_mb() -> None:
         tracemalloc.stop()
     assert drawn.count == 1_000_000 and np.all(np.isfinite(drawn.east_m))
     assert peak < 500e6, f"{peak / 1e6:.0f} MB"
+
+
+def _analytic_variances(path, sigma_speed: float, sigma_dir_rad: float, rho) -> tuple[float, float]:  # type: ignore[no-untyped-def]
+    """Var(east), Var(north) of the landing for a constant wind toward north, by hand.
+
+    Per layer D_i = t_i (s + a_i) (sin e_i, cos e_i) with corr(a_i, a_j) = corr(e_i, e_j) =
+    rho_ij and a independent of e: E[cos e_i cos e_j] = (exp(-sd^2 (1 - rho)) + exp(-sd^2
+    (1 + rho))) / 2, E[sin e_i sin e_j] the same with a minus, E[cos e] = exp(-sd^2 / 2).
+    """
+    s = float(path.wind.speed_ms[0])
+    t = path.layer_time_s
+    sd2 = sigma_dir_rad**2
+    speed_products = s**2 + rho * sigma_speed**2
+    cos_cos = 0.5 * (np.exp(-sd2 * (1 - rho)) + np.exp(-sd2 * (1 + rho)))
+    sin_sin = 0.5 * (np.exp(-sd2 * (1 - rho)) - np.exp(-sd2 * (1 + rho)))
+    tt = np.outer(t, t)
+    var_north = float(np.sum(tt * (speed_products * cos_cos - s**2 * np.exp(-sd2))))
+    var_east = float(np.sum(tt * speed_products * sin_sin))
+    return var_east, var_north
+
+
+@pytest.mark.parametrize("kind", ["layer", "correlated"])
+def test_monte_carlo_variance_matches_the_closed_form(kind: str) -> None:
+    path = _path(_constant(180.0, 6.0))  # from the south: the air moves north
+    errors = ErrorModel(kind=kind, correlation_length_m=800.0)  # type: ignore[arg-type]
+    drawn = monte_carlo(path, errors, 40_000, np.random.default_rng(21))
+    mid = path.layers.mid_m_amsl
+    if kind == "layer":
+        rho = np.eye(mid.size)
+    else:
+        rho = np.exp(-np.abs(mid[:, None] - mid[None, :]) / 800.0)
+    var_east, var_north = _analytic_variances(path, 1.33, np.radians(15.0), rho)
+    # A variance from 40,000 samples has a relative standard error of about 0.7%.
+    assert np.var(drawn.east_m) == pytest.approx(var_east, rel=0.04)
+    assert np.var(drawn.north_m) == pytest.approx(var_north, rel=0.04)
