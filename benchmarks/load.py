@@ -17,6 +17,8 @@ the deliberate 503) and the 99th percentile of /healthz stayed under 100 ms.
 
     .venv/bin/python benchmarks/load.py                  # the issue's run: 20 x 60 s
     .venv/bin/python benchmarks/load.py --duration 10    # a quick look
+    .venv/bin/python benchmarks/load.py --clients 0      # /healthz of an idle server: what
+                                                         # the machine itself gives
 """
 
 from __future__ import annotations
@@ -168,8 +170,8 @@ def main(argv: list[str] | None = None) -> int:
         "--clients-nice", type=int, default=10, help="niceness of the client threads (0: none)"
     )
     args = parser.parse_args(argv)
-    if not (1 <= args.clients <= 200 and 1 <= args.duration <= 600):
-        parser.error("clients 1..200 and duration 1..600 s (the run is bounded)")
+    if not (0 <= args.clients <= 200 and 1 <= args.duration <= 600):
+        parser.error("clients 0..200 and duration 1..600 s (the run is bounded)")
 
     load_before = os.getloadavg()
     plan = example_plan()
@@ -224,6 +226,7 @@ def main(argv: list[str] | None = None) -> int:
                 proc.kill()
         server_log = log_path.read_text(errors="replace")
 
+    wall_s = max(wall_s, 1e-9)
     ok = tally.statuses.get("200", 0)
     busy = tally.statuses.get("503", 0)
     errors = sum(n for s, n in tally.statuses.items() if s not in ("200", "503"))
@@ -253,6 +256,8 @@ def main(argv: list[str] | None = None) -> int:
     if "Traceback" in server_log:
         print("  the server log has a traceback:\n" + server_log[-2000:])
     passed = errors == 0 and tally.health_failures == 0 and p99 < HEALTH_BUDGET_MS
+    if args.clients == 0:
+        print("  (no clients: the idle baseline of this machine)")
     print(
         f"  {'PASS' if passed else 'FAIL'}: zero errors other than 503, "
         f"/healthz p99 < {HEALTH_BUDGET_MS:.0f} ms"

@@ -50,9 +50,9 @@ log = logging.getLogger("rso_planner")
 # 'unsafe-eval': its only eval-like calls are `new Function("return this")` inside a
 # try/catch with a `window` fallback, and `eval` of map-tile worker code for map traces,
 # which the app does not draw. Plotly draws its charts through the CSSOM (element.style,
-# allowed by CSP); the one thing style-src 'self' blocks is the small <style> element it adds
-# for its mode bar, which it tolerates ("probably due to strict CSP" warning) and which
-# static/ can replace with a stylesheet. img-src allows data: and blob: for Plotly's
+# allowed by CSP) and would add one <style> element for its mode bar, which style-src 'self'
+# blocks; the pages link Plotly's stylesheets under the element ids plotly.js checks, so it
+# adds none and no 'unsafe-inline' is needed. img-src allows data: and blob: for Plotly's
 # "download as PNG". /docs (Swagger UI) loads from a CDN and so does not work offline or under
 # this policy; /openapi.json does.
 CONTENT_SECURITY_POLICY = "; ".join(

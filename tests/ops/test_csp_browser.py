@@ -1,6 +1,7 @@
 """The Content-Security-Policy in a real headless chromium: the results page, with its Plotly
-charts, draws under the policy, and the only thing the policy blocks is the <style> element
-Plotly adds for its mode bar (no script, no eval, nothing from another origin)."""
+charts, draws under the policy and the policy blocks nothing on it (no script, no eval, no
+style: the pages link Plotly's stylesheets under the ids plotly.js looks for, so it adds no
+<style> element of its own)."""
 
 from __future__ import annotations
 
@@ -45,7 +46,4 @@ def test_results_page_under_the_policy(ops_app: FastAPI) -> None:
         finally:
             browser.close()
     assert errors == [], errors  # no script broke (an eval blocked by the CSP would throw)
-    directives = {v["directive"] for v in violations}
-    # Plotly's mode-bar <style> element is the one thing blocked (it carries on without it).
-    assert directives <= {"style-src-elem"}, violations
-    assert all(v["blocked"] in ("inline", "") for v in violations), violations
+    assert violations == [], violations

@@ -262,3 +262,19 @@ def test_a_site_named_script_is_escaped_in_kml(
     answer = assess.run(Plan.model_validate(plan))
     _assert_kml_escapes(assess.zones_kml(answer).encode())
     checked.append("service")
+
+
+def test_jinja_autoescapes_every_template_and_none_opts_out() -> None:
+    from app.web.templating import templates
+
+    env = templates().env
+    names = env.list_templates()
+    assert names, "no templates found"
+    for name in names:
+        escapes = env.autoescape(name) if callable(env.autoescape) else env.autoescape
+        assert escapes, name
+        assert env.loader is not None
+        source = env.loader.get_source(env, name)[0]
+        squeezed = source.replace(" ", "")
+        assert "|safe" not in squeezed, f"{name} marks text safe"
+        assert "autoescapefalse" not in squeezed, f"{name} turns autoescaping off"
