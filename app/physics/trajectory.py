@@ -250,6 +250,8 @@ class _Model:
         angle its own time)."""
         if self.thrust is None:
             return np.full_like(time_s, self.airframe.dry_mass_kg), np.zeros_like(time_s)
+        if time_s.min() >= self.thrust.burn_time_s:  # the coast: most of the steps
+            return np.full_like(time_s, self.airframe.dry_mass_kg), np.zeros_like(time_s)
         mass = self.airframe.dry_mass_kg + self.thrust.propellant_kg_at(time_s)
         return mass, self.thrust.thrust_n_at(time_s)
 
