@@ -35,6 +35,7 @@ from typing import Any
 
 from fastapi import FastAPI, Request
 from fastapi.responses import JSONResponse
+from starlette.concurrency import run_in_threadpool
 from starlette.datastructures import Headers, MutableHeaders
 from starlette.exceptions import HTTPException as StarletteHTTPException
 from starlette.responses import Response
@@ -85,6 +86,9 @@ _BODY_METHODS = frozenset({"POST", "PUT", "PATCH"})
 _UPLOAD_TYPE = "multipart/form-data"
 # JSON routes that take a whole document (a plan export), so the upload limit applies.
 UPLOAD_PATHS = frozenset({"/api/v1/plans/import"})
+# A body larger than this is checked in a worker thread, not on the event loop (a 5 MB plan
+# export takes tens of milliseconds to parse; a plan of a few kB, well under one).
+_INLINE_CHECK_BYTES = 64_000
 # Far deeper than any plan, GeoJSON or export (about 12), far below Python's recursion limit.
 MAX_JSON_DEPTH = 64
 
@@ -263,7 +267,10 @@ class BodyLimitMiddleware:
             if disconnected:
                 return
             try:
-                check_json(raw)
+                if len(raw) > _INLINE_CHECK_BYTES:
+                    await run_in_threadpool(check_json, raw)  # keep the event loop free
+                else:
+                    check_json(raw)
             except _BadJson as exc:
                 await error_response(422, exc.field, str(exc))(scope, receive, send)
                 return

@@ -207,3 +207,15 @@ def test_http_errors_use_the_one_shape(ops_client: TestClient) -> None:
     r = ops_client.delete("/healthz")
     assert r.status_code == 405
     assert_error_shape(r.json())
+
+
+def test_a_large_json_body_is_checked_too(ops_client: TestClient) -> None:
+    # Over the inline size, so checked in a worker thread: the same answers.
+    padding = " " * 200_000
+    r = ops_client.post(
+        "/_test/plan", content=f'{padding}{{"site": {{"lat": NaN}}}}'.encode(), headers=JSON
+    )
+    assert r.status_code == 422
+    assert r.json()["errors"][0]["field"] == "site.lat"
+    r = ops_client.post("/_test/plan", content=_deep(100_000) + b" " * 200_000, headers=JSON)
+    assert r.status_code == 422
