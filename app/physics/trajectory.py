@@ -216,7 +216,9 @@ class Launch:
 @dataclass(frozen=True)
 class TrajectoryResult:
     """Per launch angle (arrays in the order of ``angle_deg``); heights AGL, times from
-    ignition. ``range_m`` is the horizontal distance from the rail to the impact point."""
+    ignition. ``range_m`` is the horizontal distance from the rail to the impact point.
+    ``burnout_speed_ms`` is NaN for a flight that hits the ground before its motor burns out.
+    """
 
     angle_deg: FloatArray
     range_m: FloatArray
@@ -564,9 +566,6 @@ def _integrate(
                 new, exit_speed = _split_at_rail_exit(model, t_all, state, new, dt, leaving)
                 rail_exit_speed = np.where(leaving, exit_speed, rail_exit_speed)
 
-        if step + 1 == burn_steps:
-            burnout_speed = np.sqrt((new[3:] ** 2).sum(axis=0))
-
         topping = active & ~found_apogee & (state[5] > 0) & (new[5] <= 0)
         if np.any(topping):
             frac = state[5] / (state[5] - new[5])
@@ -594,6 +593,9 @@ def _integrate(
             impact_speed = np.where(landing, speed, impact_speed)
             max_mach = np.where(landing, np.maximum(max_mach, model.mach(at_impact)), max_mach)
             done |= landing
+
+        if step + 1 == burn_steps:  # NaN for a flight that ended before its burnout
+            burnout_speed = np.where(done, np.nan, np.sqrt((new[3:] ** 2).sum(axis=0)))
 
         # Past the impact the step's end is underground and too fast: not a Mach reached.
         flying = active & ~landing

@@ -487,6 +487,11 @@ def _run_numeric(
         )
     methods["step_error_m"] = "the same flight with both RK4 steps halved"
 
+    if not np.isfinite(main.burnout_speed_ms[i]):
+        warnings.append(
+            "the rocket hits the ground before its motor burns out at this launch angle: "
+            "burnout_velocity_ms is null"
+        )
     max_altitude = max(f.apogee_m_agl, float(main.apogee_m_agl.max()))
     apogee = float(main.apogee_m_agl[i])
     if abs(apogee - f.apogee_m_agl) > 0.2 * f.apogee_m_agl:
@@ -519,7 +524,7 @@ def _run_numeric(
         ],
         apogee_m_agl=apogee,
         time_to_apogee_s=float(main.time_to_apogee_s[i]),
-        burnout_velocity_ms=float(main.burnout_speed_ms[i]),
+        burnout_velocity_ms=_finite_or_none(float(main.burnout_speed_ms[i])),
         rail_exit_velocity_ms=v_rail,
         max_mach=float(main.max_mach[i]),
         flight_time_s=float(main.flight_time_s[i]),
@@ -539,6 +544,10 @@ def _run_numeric(
         methods=methods,
         warnings=warnings,
     )
+
+
+def _finite_or_none(value: float) -> float | None:
+    return value if np.isfinite(value) else None
 
 
 def _numeric_limits(
@@ -571,6 +580,10 @@ def _numeric_limits(
     return fine.angle_deg, bal.wind_for_angle_ms(fine.angle_deg, v_rail)
 
 
+def _fmt(value: float | None, digits: int) -> str:
+    return "-" if value is None else f"{value:.{digits}f}"
+
+
 def summary(answer: BallisticAnswer) -> str:
     """A few lines for the command line."""
     lines = [
@@ -580,9 +593,9 @@ def summary(answer: BallisticAnswer) -> str:
     ]
     if answer.apogee_m_agl is not None:
         lines.append(
-            f"  apogee {answer.apogee_m_agl:,.0f} m AGL at {answer.time_to_apogee_s:.1f} s, "
-            f"burnout {answer.burnout_velocity_ms:.0f} m/s, rail exit "
-            f"{answer.rail_exit_velocity_ms:.1f} m/s, max Mach {answer.max_mach:.2f}"
+            f"  apogee {answer.apogee_m_agl:,.0f} m AGL at {_fmt(answer.time_to_apogee_s, 1)} s, "
+            f"burnout {_fmt(answer.burnout_velocity_ms, 0)} m/s, rail exit "
+            f"{_fmt(answer.rail_exit_velocity_ms, 1)} m/s, max Mach {_fmt(answer.max_mach, 2)}"
         )
     if answer.weathercock_angle_deg is not None:
         lines.append(f"  weathercocking: {answer.weathercock_angle_deg:.1f} deg")

@@ -286,3 +286,12 @@ def test_any_sane_numeric_plan_answers_or_says_why(
     numbers += [pt.range_m for pt in answer.range_vs_angle]
     assert all(math.isfinite(x) and x >= 0 for x in numbers if x is not None)
     assert answer.max_range_m >= max(pt.range_m for pt in answer.range_vs_angle) - 1e-9
+
+
+def test_a_flight_that_lands_before_burnout(plan: dict[str, Any]) -> None:
+    # A horizontal rail: the rocket meets the ground just past the rail, still burning.
+    answer = service.run(Plan.model_validate(numeric_plan(plan, launch_angle_deg=90.0)))
+    assert answer.burnout_velocity_ms is None
+    assert any("before its motor burns out" in w for w in answer.warnings)
+    assert answer.expected_range_m == pytest.approx(3.0, abs=0.5)  # about the rail's length
+    assert "burnout - m/s" in service.summary(answer)
