@@ -96,6 +96,6 @@ def test_window_timeline_and_zones(server: str, tablet: RecordedPage) -> None:
     assert page.locator("#plot-window-zones .scatterlayer .trace").count() == 1 + 6 + 2
     tablet.screenshot("window-800x1280.png")
     assert tablet.outside_requests() == []
-    # plotly adds a <style> for its mode bar, which the CSP blocks (static/vendor/plotly.css
-    # has those rules); anything else on the console is a failure
-    assert [e for e in tablet.console_errors if "Content Security Policy" not in e] == []
+    # the vendored stylesheets carry the ids plotly.js looks for: no <style> injected, so
+    # no CSP violation and a clean console
+    assert tablet.console_errors == []
