@@ -5,6 +5,8 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 
 from app.formats.eng import EngError, parse_eng, pick_motor
 
@@ -123,3 +125,23 @@ def test_broken_files_name_the_line_and_why(text: str, line: int, reason: str) -
 def test_a_text_without_motors() -> None:
     with pytest.raises(EngError, match="no motor found"):
         parse_eng("; nothing here\n\n;\n")
+
+
+TOKENS = st.sampled_from(
+    ["K1", "54", "404", "0", "P", "0.5", "1.5", "X", "-1", "0.1", "100", "nan", "1e400", ";"]
+)
+LINES = st.lists(st.lists(TOKENS, min_size=0, max_size=8).map(" ".join), max_size=12)
+
+
+@given(lines=LINES)
+def test_any_text_parses_or_says_which_line(lines: list[str]) -> None:
+    text = "\n".join(lines)
+    try:
+        motors = parse_eng(text)
+    except EngError as exc:
+        assert 0 <= exc.line <= len(lines) and exc.reason
+        return
+    for motor in motors:
+        assert motor.total_impulse_ns > 0 and motor.burn_time_s > 0
+        assert all(b > a for a, b in zip(motor.time_s, motor.time_s[1:], strict=False))
+        assert motor.propellant_kg <= motor.total_kg
