@@ -85,6 +85,9 @@ def test_upload_of_several_motors_stores_each(client: TestClient) -> None:
     assert len(set(ids)) == 2
     designations = [client.get(f"/api/v1/motors/{i}").json()["figures"]["designation"] for i in ids]
     assert designations == ["H180-TS", "J300-TS"]
+    listed = client.get("/api/v1/motors").json()["motors"]
+    assert [m["id"] for m in listed] == ids
+    assert [m["figures"]["impulse_class"] for m in listed] == ["H", "J"]
 
 
 def test_upload_of_a_broken_file(client: TestClient) -> None:

@@ -85,6 +85,21 @@ async def upload_motors(file: UploadFile, settings: SettingsDep, store: StoreDep
     return StoredMotors(motors=stored)
 
 
+@router.get("/motors")
+def list_motors(store: StoreDep) -> StoredMotors:
+    """The uploaded motors, oldest first."""
+    return StoredMotors(
+        motors=[
+            StoredMotor(
+                id=row.id,
+                motor=Motor(motor_id=row.id, designation=row.designation),
+                figures=motor_figures(_parse(row.eng, "id")[0]),
+            )
+            for row in store.list_motors()
+        ]
+    )
+
+
 @router.get("/motors/{motor_id}")
 def read_motor(motor_id: str, store: StoreDep) -> StoredMotorDetail:
     text = store.get_motor(motor_id)
