@@ -4,16 +4,20 @@ Submits the plan form (the built-in example with ``sim_samples`` set) to ``POST 
 through the real app (TestClient: routing, form parsing, the runner thread, the assess
 service, the figures, Jinja), and prints per repeat the wall time of the whole request and
 of its parts measured in-process: the assess service alone, the figures, and the HTML size.
-Also times ``POST /assess.json`` (the twin: no figures, no template) for comparison.
+Also times ``POST /assess.json`` (the twin: no figures, no template) for comparison. With
+``--browser`` it also serves the app with uvicorn on 127.0.0.1 and times, in Debian's headless
+chromium, a click on Assess until every plot of the results page has been drawn.
 
-Run: ``.venv/bin/python -m benchmarks.pages [--samples 2000] [--repeats 5]``.
+Run: ``.venv/bin/python -m benchmarks.pages [--samples 2000] [--repeats 5] [--browser]``.
 """
 
 from __future__ import annotations
 
 import argparse
+import socket
 import statistics
 import tempfile
+import threading
 import time
 from pathlib import Path
 
@@ -32,10 +36,60 @@ def _ms(seconds: float) -> str:
     return f"{seconds * 1000:7.1f} ms"
 
 
+BROWSER_STAGES = (
+    ("responseStart", "server answered"),
+    ("domInteractive", "decision on screen"),
+    ("domContentLoadedEventEnd", "plotly.js ready"),
+    ("plots", "every plot drawn"),
+)
+
+
+def browser_times(values: dict[str, str], repeats: int) -> list[dict[str, float]]:
+    """Per repeat, ms from the start of the results page's navigation (the click on Assess)
+    to each stage of :data:`BROWSER_STAGES`, from the browser's own Navigation Timing and
+    the time results.js records when its last plot is drawn."""
+    import uvicorn
+    from playwright.sync_api import sync_playwright
+
+    with socket.socket() as sock:
+        sock.bind(("127.0.0.1", 0))
+        port = sock.getsockname()[1]
+    with tempfile.TemporaryDirectory() as tmp:
+        app = create_app(get_settings(db_path=Path(tmp) / "bench.sqlite3"))
+        server = uvicorn.Server(uvicorn.Config(app, host="127.0.0.1", port=port, log_level="error"))
+        thread = threading.Thread(target=server.run, daemon=True)
+        thread.start()
+        while not server.started:
+            time.sleep(0.05)
+        rows = []
+        with sync_playwright() as pw:
+            browser = pw.chromium.launch(
+                executable_path="/usr/bin/chromium", args=["--no-sandbox", "--disable-gpu"]
+            )
+            page = browser.new_page(viewport={"width": 1366, "height": 768})
+            for _ in range(repeats + 1):
+                page.goto(f"http://127.0.0.1:{port}/")
+                # the field sits in the folded "Simulation" block: set it as a script would
+                page.locator("#f-sim_samples").evaluate(
+                    "(el, n) => { el.value = n; }", values["sim_samples"]
+                )
+                page.locator("button.primary").first.click()
+                page.wait_for_selector("html[data-plots-drawn-ms]", timeout=60_000)
+                nav = page.evaluate("performance.getEntriesByType('navigation')[0].toJSON()")
+                drawn = page.locator("html").get_attribute("data-plots-drawn-ms")
+                nav["plots"] = float(drawn or "nan")
+                rows.append({key: float(nav[key]) for key, _ in BROWSER_STAGES})
+            browser.close()
+        server.should_exit = True
+        thread.join(timeout=10)
+    return rows[1:]  # the first results page also fetches plotly.js into the cache
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--samples", type=int, default=2000)
     parser.add_argument("--repeats", type=int, default=5)
+    parser.add_argument("--browser", action="store_true", help="also time it in chromium")
     args = parser.parse_args()
 
     values = forms.form_from_plan(example_plan()).values
@@ -77,6 +131,12 @@ def main() -> None:
     ):
         print(f"  {name:26s} {_ms(statistics.median(times))}  {_ms(max(times))}")
     print(f"  page size {size / 1024:.0f} KiB")
+    if args.browser:
+        shown = browser_times(values, args.repeats)
+        print("  in chromium, from the click on Assess:")
+        for key, label in BROWSER_STAGES:
+            times = [row[key] / 1000 for row in shown]
+            print(f"    {label:24s} {_ms(statistics.median(times))}  {_ms(max(times))}")
     verdict = "under" if max(page_times) < 1.0 else "OVER"
     print(f"  slowest page {verdict} one second")
 

@@ -6,14 +6,19 @@
   if (!holder || typeof Plotly === "undefined") return;
   var figures = JSON.parse(holder.textContent);
   var drawn = [];
+  var pending = [];
 
   document.querySelectorAll("[data-figure]").forEach(function (el) {
     var fig = figures[el.getAttribute("data-figure")];
     if (!fig) return;
-    Plotly.newPlot(el, fig.data, fig.layout, fig.config).then(function () {
+    pending.push(Plotly.newPlot(el, fig.data, fig.layout, fig.config).then(function () {
       el.setAttribute("data-rendered", "true");
-    });
+    }));
     drawn.push(el);
+  });
+  // When every plot is drawn, in ms from the start of the navigation (benchmarks/pages.py).
+  Promise.all(pending).then(function () {
+    document.documentElement.setAttribute("data-plots-drawn-ms", String(Math.round(performance.now())));
   });
 
   // Print: draw at the A4 width of the print stylesheet, then give the screen size back.
