@@ -14,6 +14,15 @@ from app.examples import example_plan
 from app.main import create_app
 
 
+@pytest.fixture(autouse=True)
+def _no_outside_forecast(monkeypatch: pytest.MonkeyPatch) -> None:
+    """No test reaches the real forecast service: every app built from the environment (and
+    every server subprocess, which inherits it) gets a closed local port instead. Tests of
+    the client itself use httpx.MockTransport with recorded answers."""
+    monkeypatch.setenv("RSO_FORECAST_URL", "http://127.0.0.1:9/v1/forecast")
+    monkeypatch.setenv("RSO_FORECAST_TIMEOUT_S", "2")
+
+
 @pytest.fixture
 def settings(tmp_path: Path) -> Settings:
     return get_settings(db_path=tmp_path / "rso.sqlite3", workers=2, queue_size=8)
