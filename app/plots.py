@@ -49,9 +49,13 @@ CONFIG = {"displaylogo": False, "responsive": True, "modeBarButtonsToRemove": ["
 def _round(values: FloatArray, digits: int) -> list[float | None]:
     """Rounded values as a JSON-ready list; NaN (a gap in a line) becomes None."""
     rounded = np.round(np.asarray(values, dtype=np.float64), digits)
+    gaps = np.isnan(rounded)
+    if gaps.any():
+        as_objects = rounded.astype(object)
+        as_objects[gaps] = None
+        with_gaps: list[float | None] = as_objects.tolist()
+        return with_gaps
     out: list[float | None] = rounded.tolist()
-    if np.isnan(rounded).any():
-        out = [None if isinstance(v, float) and math.isnan(v) else v for v in out]
     return out
 
 
@@ -310,10 +314,12 @@ def landing_close_up(zones_fig: Figure, pad: float = 0.15) -> Figure:
         for t in zones_fig["data"]
         if t["meta"]["role"] in CLOSE_UP_ROLES or t["meta"].get("zone") == "green"
     ]
-    xs = np.array([v for t in keep for v in t["x"] if v is not None], dtype=np.float64)
-    ys = np.array([v for t in keep for v in t["y"] if v is not None], dtype=np.float64)
-    span = max(float(np.ptp(xs)), float(np.ptp(ys)), 0.2) * (1 + 2 * pad)
-    cx, cy = (xs.min() + xs.max()) / 2, (ys.min() + ys.max()) / 2
+    # None (a gap) becomes NaN in a float array; the extent ignores it.
+    xs = np.concatenate([np.array(t["x"], dtype=np.float64) for t in keep])
+    ys = np.concatenate([np.array(t["y"], dtype=np.float64) for t in keep])
+    x0, x1, y0, y1 = np.nanmin(xs), np.nanmax(xs), np.nanmin(ys), np.nanmax(ys)
+    span = max(float(x1 - x0), float(y1 - y0), 0.2) * (1 + 2 * pad)
+    cx, cy = (x0 + x1) / 2, (y0 + y1) / 2
     layout = copy.deepcopy(zones_fig["layout"])
     layout["title"]["text"] = "Landing area (close-up)"
     layout["xaxis"]["range"] = [round(cx - span / 2, 4), round(cx + span / 2, 4)]
@@ -360,8 +366,9 @@ def map_figure(
     to_lonlat: Any,
     *,
     apogee_offset_m: tuple[float, float] = (0.0, 0.0),
+    features_local: Sequence[Mapping[str, Any]] = (),
 ) -> Figure:
-    """The same zones and scatter on OpenStreetMap tiles (``scattermap``).
+    """The same zones, scatter and site features on OpenStreetMap tiles (``scattermap``).
 
     ``to_lonlat(east_m, north_m) -> (lon, lat)`` is the site's projection (vectorised).
     """
@@ -421,6 +428,24 @@ def map_figure(
                 "name": name,
                 "marker": {"color": colour, "size": size},
                 "meta": {"role": name.lower().replace(" ", "_")},
+            }
+        )
+    for trace in feature_traces_local(features_local):
+        east_km = np.array(trace["x"], dtype=np.float64)  # None (a gap) -> NaN
+        north_km = np.array(trace["y"], dtype=np.float64)
+        lon, lat = to_lonlat(east_km * 1000.0, north_km * 1000.0)
+        traces.append(
+            {
+                "type": "scattermap",
+                "lon": _round(lon, 6),
+                "lat": _round(lat, 6),
+                "mode": "markers" if trace["mode"] == "markers" else "lines",
+                "name": trace["name"],
+                "text": trace["text"],
+                "marker": {"color": trace["marker"]["color"], "size": 10},
+                "line": {"color": trace["line"]["color"], "width": 3},
+                "hoverinfo": "text+name",
+                "meta": trace["meta"],
             }
         )
     red = (zones.get("red") or {}).get("radius_m") or 2_000.0

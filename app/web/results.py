@@ -214,7 +214,12 @@ def map_for(plan: Plan, answer: dict[str, Any]) -> plots.Figure:
     projection = _projection(plan)
     assert plan.site.lat is not None and plan.site.lon is not None
     return plots.map_figure(
-        answer, plan.site.lat, plan.site.lon, projection.to_lonlat, apogee_offset_m=_offset(plan)
+        answer,
+        plan.site.lat,
+        plan.site.lon,
+        projection.to_lonlat,
+        apogee_offset_m=_offset(plan),
+        features_local=features_local(plan),
     )
 
 

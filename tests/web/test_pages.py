@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import html
 import json
+import math
 import re
 from typing import Any
 
@@ -530,3 +531,31 @@ def test_an_empty_submission_names_each_required_field_in_form_words(client: Tes
         assert 'aria-invalid="true"' in field_tag(response.text, name), name
         assert "required" in error_text(response.text, name)
     assert "diameter_m and cd" not in response.text  # no plan-speak for an empty parachute
+
+
+def test_lon_lat_features_are_drawn_where_they_are(client: TestClient) -> None:
+    lat0, lon0 = 51.45, -2.58
+    farm = {
+        "type": "Feature",
+        "properties": {"kind": "dwelling", "name": "Farm"},
+        "geometry": {"type": "Point", "coordinates": [-2.60, 51.44]},
+    }
+    values = example_form()
+    values.update({"site_lat": str(lat0), "site_lon": str(lon0)})
+    values["features_geojson"] = json.dumps({"type": "FeatureCollection", "features": [farm]})
+    page = client.post("/assess", data=values)
+    assert page.status_code == 200
+    trace = next(
+        t for t in figures_of(page.text)["zones"]["data"] if t["meta"].get("kind") == "dwelling"
+    )
+    # a flat-earth estimate is good to well under 1 % at 2 km
+    east_km = (-2.60 - lon0) * 111.32 * math.cos(math.radians(lat0))
+    north_km = (51.44 - lat0) * 111.25
+    assert trace["x"][0] == pytest.approx(east_km, rel=0.01)
+    assert trace["y"][0] == pytest.approx(north_km, rel=0.01)
+    map_data = embedded_json(
+        client.post("/assess/map", data={"plan_json": plan_json_of(page.text)}).text, "map-data"
+    )
+    on_map = next(t for t in map_data["map"]["data"] if t["meta"].get("kind") == "dwelling")
+    assert on_map["lon"][0] == pytest.approx(-2.60, abs=1e-6)
+    assert on_map["lat"][0] == pytest.approx(51.44, abs=1e-6)
