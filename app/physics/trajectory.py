@@ -568,7 +568,7 @@ def _integrate(
 
         topping = active & ~found_apogee & (state[5] > 0) & (new[5] <= 0)
         if np.any(topping):
-            frac = state[5] / (state[5] - new[5])
+            frac = np.where(topping, state[5] / np.where(topping, state[5] - new[5], 1.0), 0.0)
             z_top = _hermite(state[2], state[5], new[2], new[5], dt, frac)
             apogee = np.where(topping, z_top, apogee)
             t_apogee = np.where(topping, t + frac * dt, t_apogee)
