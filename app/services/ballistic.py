@@ -214,7 +214,8 @@ def _numeric_setup(plan: Plan, motors: MotorLookup | None, warnings: list[str]) 
         except ModelInputError as exc:
             raise plan_error(exc, PHYSICS_FIELDS) from exc
 
-    angles = sorted(set(_curve_angles(plan)) | {flight.launch_angle_deg})
+    # 0 deg always flies: the inverse answer needs the curve from vertical.
+    angles = sorted(set(_curve_angles(plan)) | {flight.launch_angle_deg, 0.0})
     return _Numeric(fly(angles), thrust_to_weight, motor, fly)
 
 
@@ -447,11 +448,11 @@ def _run_numeric(
     limit = None
     bracket: list[float] = []
     if dwelling is not None:
-        limit = bal.max_angle_from_curve(main.angle_deg[curve_idx], curve_ranges, dwelling)
+        # every angle flown (sorted, from 0): the curve's, the flight's and vertical
+        limit = bal.max_angle_from_curve(main.angle_deg, main.range_m, dwelling)
         if limit.bounded and limit.feasible:
-            below = [a for a in curve_angles if a <= limit.angle_deg]
-            above = [a for a in curve_angles if a > limit.angle_deg]
-            lo, hi = max(below), min(above)
+            lo = float(main.angle_deg[main.angle_deg <= limit.angle_deg].max())
+            hi = float(main.angle_deg[main.angle_deg > limit.angle_deg].min())
             bracket = list(np.linspace(lo, hi, REFINE_ANGLES))
     # One more flight holds the step check (the flight's angle with both steps halved),
     # the weathercocked angle and the angles refining the inverse answer's bracket.
@@ -468,9 +469,7 @@ def _run_numeric(
         wc_range = float(second.range_m[1])
     max_angle = max_wind = None
     if limit is not None and dwelling is not None:
-        max_angle, max_wind = _numeric_limits(
-            limit, refine, skip, main, curve_idx, dwelling, warnings
-        )
+        max_angle, max_wind = _numeric_limits(limit, refine, skip, main, dwelling, warnings)
         methods["max_launch_angle_deg"] = "inverse of the numeric range-vs-angle curve"
         methods["max_surface_wind_ms"] = "v_rail tan(theta_max), v_rail numeric at theta_max"
 
@@ -555,14 +554,13 @@ def _numeric_limits(
     refine: TrajectoryResult | None,
     skip: int,
     main: TrajectoryResult,
-    curve_idx: list[int],
     dwelling: float,
     warnings: list[str],
 ) -> tuple[float, float | None]:
     """The largest launch angle within the dwelling's distance and its surface wind."""
     if not limit.feasible:
         warnings.append(
-            f"even a vertical launch lands {float(main.range_m[curve_idx].min()):.0f} m away, "
+            f"even a vertical launch lands {float(main.range_m[0]):.0f} m away, "
             f"beyond the nearest dwelling at {dwelling:.0f} m: no launch angle is within it"
         )
         return 0.0, 0.0
@@ -571,8 +569,7 @@ def _numeric_limits(
             f"the range stays within {dwelling:.0f} m at every angle of the curve up to "
             f"{limit.angle_deg:g} deg: the limits given are lower bounds"
         )
-        j = curve_idx[int(np.argmax(main.angle_deg[curve_idx]))]
-        v_rail = float(main.rail_exit_speed_ms[j])
+        v_rail = float(main.rail_exit_speed_ms[-1])
         return limit.angle_deg, bal.wind_for_angle_ms(limit.angle_deg, v_rail)
     angles = refine.angle_deg[skip:]
     fine = bal.max_angle_from_curve(angles, refine.range_m[skip:], dwelling)

@@ -295,3 +295,17 @@ def test_a_flight_that_lands_before_burnout(plan: dict[str, Any]) -> None:
     assert any("before its motor burns out" in w for w in answer.warnings)
     assert answer.expected_range_m == pytest.approx(3.0, abs=0.5)  # about the rail's length
     assert "burnout - m/s" in service.summary(answer)
+
+
+def test_inverse_answer_below_the_curves_first_angle(plan: dict[str, Any]) -> None:
+    # The curve starts at 10 deg but the limit lies below it: vertical is flown as well.
+    plan = numeric_plan(plan, launch_angle_deg=10.0)
+    plan["ballistic"] = {"angles_deg": [10.0, 20.0]}
+    plan["site"]["distance_to_nearest_dwelling_m"] = 300.0
+    answer = service.run(Plan.model_validate(plan))
+    theta = answer.max_launch_angle_deg
+    assert theta is not None and 0.0 < theta < 10.0
+    assert [p.angle_deg for p in answer.range_vs_angle] == [10.0, 20.0]
+    plan["flight"]["launch_angle_deg"] = theta
+    plan["site"].pop("distance_to_nearest_dwelling_m")
+    assert service.run(Plan.model_validate(plan)).expected_range_m == pytest.approx(300, rel=1e-2)
