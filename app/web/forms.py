@@ -17,6 +17,7 @@ import re
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from datetime import UTC, datetime
+from functools import lru_cache
 from typing import Any, Literal
 
 from pydantic import ValidationError
@@ -255,7 +256,25 @@ CHUTE_FIELDS = {
     "cd_area_sqft": ("cd_area_m2", "CdS", "sq ft", FT**2),
 }
 WIND_COLUMNS = ("altitude", "direction", "speed")  # plus the VRB tick "variable"
-_WIND_NAME = re.compile(r"^wind_(altitude|direction|speed|variable)_(\d{1,4})$")
+# A level's own speed error and temperature (CSV profiles, soundings) ride along in hidden
+# fields of its row, so editing the table never drops them.
+WIND_HIDDEN = {"sigma": "sigma_speed", "temperature": "temperature_c"}
+_WIND_NAME = re.compile(r"^wind_(altitude|direction|speed|variable|sigma|temperature)_(\d{1,4})$")
+# Parts of a plan the form does not show: they travel in the hidden ``plan_extras`` field
+# (JSON) and are put back on submit, so a plan edited here loses nothing.
+EXTRA_PATHS = (
+    "motor",
+    "ballistic",
+    "rocket.drag_curve",
+    "flight.apogee_offset_east_m",
+    "flight.apogee_offset_north_m",
+    "zones.green_margin_percent",
+    "zones.amber_edge_percent",
+    "zones.amber_edge_max_dwellings",
+    "wind.station",
+    "wind.extension",
+    "wind.notes",
+)
 
 
 @dataclass
@@ -362,7 +381,37 @@ def form_from_plan(plan: Mapping[str, Any]) -> FormState:
             values[f"wind_{column}_{row}"] = fmt_number(level.get(_LEVEL_KEY[column]))
         if level.get("variable"):
             values[f"wind_variable_{row}"] = "on"
+        for column, key in WIND_HIDDEN.items():
+            if level.get(key) is not None:
+                values[f"wind_{column}_{row}"] = fmt_number(level[key])
+    defaults = _extra_defaults()
+    extras = {path: _get(plan, path) for path in EXTRA_PATHS}
+    extras = {
+        path: value
+        for path, value in extras.items()
+        if value is not None and value != [] and value != defaults.get(path)
+    }
+    values["plan_extras"] = json.dumps(extras, sort_keys=True) if extras else ""
     return FormState(values=values, wind_rows=list(range(len(levels))))
+
+
+@lru_cache(maxsize=1)
+def _extra_defaults() -> dict[str, Any]:
+    """The plan's own defaults of :data:`EXTRA_PATHS` (a default is nothing to carry)."""
+    minimal = {"rocket": {"dry_mass_kg": 1.0, "body_diameter_m": 0.1, "body_length_m": 1.0}}
+    data = Plan.model_validate({**minimal, "flight": {"apogee_m_agl": 100.0}}).model_dump(
+        mode="json"
+    )
+    return {path: _get(data, path) for path in EXTRA_PATHS}
+
+
+def extras_of(values: Mapping[str, str]) -> dict[str, Any]:
+    """The plan parts the form carries unseen (``plan_extras``); {} when none or unreadable."""
+    try:
+        extras = json.loads(values.get("plan_extras") or "{}")
+    except json.JSONDecodeError:
+        return {}
+    return {k: v for k, v in extras.items() if k in EXTRA_PATHS} if isinstance(extras, dict) else {}
 
 
 _LEVEL_KEY = {"altitude": "altitude", "direction": "direction_deg", "speed": "speed"}
@@ -518,6 +567,8 @@ def _wind_levels(rows: list[int], got: _Collector) -> list[dict[str, Any]]:
                 got.errors.append((name, path, "required in a filled row"))
             level[_LEVEL_KEY[column]] = got.number(name, path)
         level["variable"] = bool(got.text(f"wind_variable_{row}"))
+        for column, key in WIND_HIDDEN.items():
+            level[key] = got.number(f"wind_{column}_{row}", f"wind.levels.{index}.{key}")
         levels.append(level)
     return levels
 
@@ -557,6 +608,11 @@ def plan_data_from_form(
         }
         wind["levels"] = levels
         data["wind"] = wind
+    for path, value in extras_of(values).items():
+        if path.startswith("wind.") and "wind" not in data:
+            continue
+        if _get(data, path) is None:
+            _set(data, path, value)
     features_text = (features_upload or "").strip() or got.text("features_geojson")
     if features_text:
         try:
@@ -685,4 +741,7 @@ def with_wind(values: Mapping[str, str], wind: Mapping[str, Any]) -> FormState:
         for k, v in filled.values.items()
         if _WIND_NAME.match(k) or k in {f.name for f in WIND_CHOICES}
     }
+    extras = {k: v for k, v in extras_of(values).items() if not k.startswith("wind.")}
+    extras.update(extras_of(filled.values))
+    kept["plan_extras"] = json.dumps(extras, sort_keys=True) if extras else ""
     return FormState(values={**kept, **wind_values}, wind_rows=filled.wind_rows)

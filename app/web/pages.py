@@ -88,6 +88,7 @@ def _form_page(request: Request, state: forms.FormState, status_code: int = 200)
         "wind_formats": wind_service.FORMATS,
         "speed_label": forms.SPEED_LABELS.get(state.value("wind_speed_unit"), "kt"),
         "label": forms.field_label,
+        "extras_names": sorted(forms.extras_of(state.values)),
         "open_atmosphere": any(n.startswith("atm_") for n in error_names),
         "open_simulation": any(n.startswith(("sim_", "zones_")) for n in error_names),
     }

@@ -559,3 +559,33 @@ def test_lon_lat_features_are_drawn_where_they_are(client: TestClient) -> None:
     on_map = next(t for t in map_data["map"]["data"] if t["meta"].get("kind") == "dwelling")
     assert on_map["lon"][0] == pytest.approx(-2.60, abs=1e-6)
     assert on_map["lat"][0] == pytest.approx(51.44, abs=1e-6)
+
+
+def test_a_plan_edited_on_the_form_keeps_what_the_form_does_not_show(
+    client: TestClient, plan: dict[str, Any]
+) -> None:
+    plan["ballistic"] = {"method": "paper", "angles_deg": [0.0, 10.0, 20.0, 30.0]}
+    plan["flight"]["apogee_offset_east_m"] = 150.0
+    plan["wind"]["station"] = "EGDM"
+    plan["wind"]["levels"][0].update({"sigma_speed": 3.0, "temperature_c": -30.0})
+    form_page = client.post("/edit", data={"plan_json": json.dumps(plan)})
+    assert form_page.status_code == 200
+    assert "ballistic, flight.apogee_offset_east_m, wind.station" in form_page.text
+    hidden = {
+        m.group(1): html.unescape(m.group(2))
+        for m in re.finditer(r'<input type="hidden" name="([^"]+)" value="([^"]*)"', form_page.text)
+    }
+    values = {**example_form(), **hidden}
+    values["site_name"] = "Edited on the form"
+    values["wind_speed_0"] = "30"  # the row keeps its own sigma and temperature
+    parsed, _ = forms.plan_from_form(values)
+    assert parsed.ballistic is not None and parsed.ballistic.angles_deg == [0, 10, 20, 30]
+    assert parsed.flight.apogee_offset_east_m == 150.0
+    assert parsed.wind is not None and parsed.wind.station == "EGDM"
+    top = parsed.wind.levels[0]
+    assert (top.speed, top.sigma_speed, top.temperature_c) == (30.0, 3.0, -30.0)
+    assert parsed.site.name == "Edited on the form"
+
+
+def test_the_example_carries_no_hidden_extras(client: TestClient) -> None:
+    assert 'name="plan_extras"' not in client.get("/").text
