@@ -260,6 +260,7 @@ def test_summary_names_the_zones(plan: dict[str, Any]) -> None:
     elevation=st.floats(-400.0, 5000.0),
     dwelling=st.one_of(st.none(), st.floats(1.0, 50_000.0)),
     wind=st.one_of(st.none(), st.floats(0.0, 60.0)),
+    curve=st.one_of(st.none(), st.lists(st.floats(0.0, 90.0), min_size=1, max_size=6)),
 )
 def test_any_sane_numeric_plan_answers_or_says_why(
     plan: dict[str, Any],
@@ -272,8 +273,10 @@ def test_any_sane_numeric_plan_answers_or_says_why(
     elevation: float,
     dwelling: float | None,
     wind: float | None,
+    curve: list[float] | None,
 ) -> None:
     p = numeric_plan(copy.deepcopy(plan), rail_length_m=rail, launch_angle_deg=angle)
+    p["ballistic"] = {"angles_deg": curve}
     p["rocket"].update(dry_mass_kg=dry, body_diameter_m=diameter, drag_coefficient=cd)
     p["flight"].update(launch_azimuth_deg=azimuth, surface_wind_ms=wind)
     p["site"].update(elevation_m=elevation, distance_to_nearest_dwelling_m=dwelling)
