@@ -139,6 +139,26 @@ FLIGHT = (
         hint="optional",
     ),
 )
+MOTOR = (
+    _f(
+        "motor_designation",
+        "motor.designation",
+        "Motor designation",
+        kind="text",
+        hint="picks one motor of a file holding several",
+    ),
+    _f(
+        "ballistic_method",
+        "ballistic.method",
+        "Ballistic method",
+        kind="select",
+        options=(
+            ("", "automatic: numeric with a motor, else the paper's"),
+            ("paper", "the paper's formula (V and t, or apogee)"),
+            ("numeric", "numeric trajectory (needs a motor and a rail length)"),
+        ),
+    ),
+)
 ATMOSPHERE = (
     _f("atm_rho0", "atmosphere.rho0_kgm3", "Sea-level density", "kg/m³", hint="default 1.225"),
     _f("atm_t0_k", "atmosphere.t0_k", "Sea-level temperature", "K", hint="default 288.15"),
@@ -236,7 +256,9 @@ WIND_CHOICES = (
     ),
     _f("wind_valid_to", "wind.valid_to", "Valid to", "UTC", kind="datetime"),
 )
-FIELDS: tuple[FormField, ...] = SITE + ROCKET + FLIGHT + ATMOSPHERE + SIMULATION + WIND_CHOICES
+FIELDS: tuple[FormField, ...] = (
+    SITE + ROCKET + FLIGHT + MOTOR + ATMOSPHERE + SIMULATION + WIND_CHOICES
+)
 _BY_NAME = {f.name: f for f in FIELDS}
 
 MASS_UNITS = {"kg": 1.0, "lb": LB}
@@ -581,8 +603,20 @@ def _drop_none(data: Any) -> Any:
     return data
 
 
+def _merge_missing(data: dict[str, Any], path: str, value: Any) -> None:
+    """Put ``value`` at ``path`` where the form left it empty (dicts: key by key)."""
+    here = _get(data, path)
+    if here is None:
+        _set(data, path, value)
+    elif isinstance(here, dict) and isinstance(value, dict):
+        for key, item in value.items():
+            _merge_missing(here, key, item)
+
+
 def plan_data_from_form(
-    values: Mapping[str, str], features_upload: str | None = None
+    values: Mapping[str, str],
+    features_upload: str | None = None,
+    motor_upload: str | None = None,
 ) -> tuple[dict[str, Any], list[int], list[tuple[str, str, str]]]:
     """The plan as JSON data (SI) from the typed values, the wind rows, and the parse errors.
 
@@ -608,11 +642,18 @@ def plan_data_from_form(
         }
         wind["levels"] = levels
         data["wind"] = wind
+    if motor_upload and motor_upload.strip():
+        data.setdefault("motor", {})["eng"] = motor_upload
     for path, value in extras_of(values).items():
         if path.startswith("wind.") and "wind" not in data:
             continue
-        if _get(data, path) is None:
-            _set(data, path, value)
+        _merge_missing(data, path, value)
+    motor = data.get("motor") or {}
+    if not motor.get("eng") and not motor.get("motor_id"):
+        if motor.get("designation"):
+            message = "upload the motor's .eng file (the designation picks one motor of it)"
+            got.errors.append(("motor_file", "motor", message))
+        data.pop("motor", None)
     features_text = (features_upload or "").strip() or got.text("features_geojson")
     if features_text:
         try:
@@ -621,7 +662,10 @@ def plan_data_from_form(
             got.errors.append(
                 ("features_geojson", "features", f"not valid JSON (line {exc.lineno}): {exc.msg}")
             )
-    return _drop_none(data), rows, got.errors
+    cleaned = _drop_none(data)
+    if not cleaned.get("ballistic"):
+        cleaned.pop("ballistic", None)  # "automatic" and no angles: no block at all
+    return cleaned, rows, got.errors
 
 
 # --- plan errors -> form fields ---------------------------------------------------------
@@ -633,6 +677,8 @@ for _chute_name in CHUTES:
     _PATH_TO_NAME[f"rocket.{_chute_name}.sea_level_descent_rate_ms"] = f"{_chute_name}_rate_fps"
     _PATH_TO_NAME[f"rocket.{_chute_name}"] = f"{_chute_name}_way"
 _PATH_TO_NAME["features"] = "features_geojson"
+_PATH_TO_NAME["motor"] = "motor_file"
+_PATH_TO_NAME["motor.eng"] = "motor_file"
 _LEVEL_PATH = re.compile(r"^wind\.levels\.(\d+)\.(\w+)")
 
 
@@ -689,10 +735,12 @@ def state_with_errors(
 
 
 def plan_from_form(
-    values: Mapping[str, str], features_upload: str | None = None
+    values: Mapping[str, str],
+    features_upload: str | None = None,
+    motor_upload: str | None = None,
 ) -> tuple[Plan, FormState]:
     """Validate the typed form as a :class:`Plan`, or raise :class:`FormInvalid`."""
-    data, rows, parse_errors = plan_data_from_form(values, features_upload)
+    data, rows, parse_errors = plan_data_from_form(values, features_upload, motor_upload)
     errors = [FieldError(path, message) for _name, path, message in parse_errors]
     plan: Plan | None = None
     try:

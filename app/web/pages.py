@@ -80,6 +80,7 @@ def _form_page(request: Request, state: forms.FormState, status_code: int = 200)
             "site": forms.SITE,
             "rocket": forms.ROCKET,
             "flight": forms.FLIGHT,
+            "motor": forms.MOTOR,
             "wind": forms.WIND_CHOICES,
             "atmosphere": forms.ATMOSPHERE,
             "simulation": forms.SIMULATION,
@@ -109,18 +110,28 @@ def form_page_json() -> JSONResponse:
     return JSONResponse({"plan": example_plan()})
 
 
-async def _read_form(form: FormData) -> tuple[dict[str, str], str | None, list[FieldError]]:
+UPLOADS = {"features_file": "features", "motor_file": "motor"}
+
+
+async def _read_form(
+    form: FormData,
+) -> tuple[dict[str, str], dict[str, str], list[FieldError]]:
+    """The typed values, the uploaded files' text by field, and upload errors."""
     values = {k: v for k, v in form.multi_items() if isinstance(v, str)}
-    upload = form.get("features_file")
-    if not isinstance(upload, UploadFile) or not upload.filename:
-        return values, None, []
-    raw = await upload.read()
-    if not raw:
-        return values, None, []
-    try:
-        return values, raw.decode("utf-8-sig"), []
-    except UnicodeDecodeError:
-        return values, None, [FieldError("features", "the uploaded file is not UTF-8 text")]
+    uploads: dict[str, str] = {}
+    errors: list[FieldError] = []
+    for name, plan_field in UPLOADS.items():
+        upload = form.get(name)
+        if not isinstance(upload, UploadFile) or not upload.filename:
+            continue
+        raw = await upload.read()
+        if not raw:
+            continue
+        try:
+            uploads[name] = raw.decode("utf-8-sig")
+        except UnicodeDecodeError:
+            errors.append(FieldError(plan_field, "the uploaded file is not UTF-8 text"))
+    return values, uploads, errors
 
 
 class _Invalid(Exception):
@@ -136,9 +147,11 @@ async def _plan_from_request(request: Request) -> tuple[Plan, dict[str, str]]:
     if isinstance(text, str):
         plan = plan_from_json_text(text)
         return plan, forms.form_from_plan(plan.model_dump(mode="json")).values
-    values, upload, upload_errors = await _read_form(form)
+    values, uploads, upload_errors = await _read_form(form)
     try:
-        plan, _state = forms.plan_from_form(values, upload)
+        plan, _state = forms.plan_from_form(
+            values, uploads.get("features_file"), uploads.get("motor_file")
+        )
     except forms.FormInvalid as exc:
         errors = exc.errors + upload_errors
         state = forms.state_with_errors(values, exc.state.wind_rows, errors)
@@ -237,7 +250,7 @@ async def form_read_wind(request: Request, runner: RunnerDep) -> Response:
     The rest of the form comes back as typed; nothing is assessed. JSON twin (``Accept``):
     the ``wind`` block, as ``POST /api/v1/wind/parse`` answers.
     """
-    values, _upload, _errors = await _read_form(await request.form())
+    values, _uploads, _errors = await _read_form(await request.form())
     rows = forms.wind_rows_in(values)
     moment = forms.parse_time(values.get("flight_launch_time", ""))
     try:

@@ -589,3 +589,39 @@ def test_a_plan_edited_on_the_form_keeps_what_the_form_does_not_show(
 
 def test_the_example_carries_no_hidden_extras(client: TestClient) -> None:
     assert 'name="plan_extras"' not in client.get("/").text
+
+
+MOTOR_ENG = """; made up for the pages tests
+M1000-TS 98 900 0 4.0 7.5 RSOTest
+   0.10 1200.0
+   2.00 1100.0
+   4.00  900.0
+   4.50    0.0
+;
+"""
+
+
+def test_a_motor_file_gives_the_numeric_trajectory(client: TestClient) -> None:
+    values = example_form()
+    values.update({"flight_rail_length_ft": "20", "ballistic_method": "numeric"})
+    files = {"motor_file": ("m1000.eng", MOTOR_ENG, "text/plain")}
+    answer = client.post("/assess.json", data=values, files=files)
+    assert answer.status_code == 200, answer.text[:500]
+    assert answer.json()["ballistic"]["method"] == "numeric"
+    page = client.post("/assess", data=values, files=files)
+    assert page.status_code == 200
+    carried = json.loads(plan_json_of(page.text))
+    assert carried["motor"]["eng"].startswith("; made up") and "numeric" in page.text
+
+
+def test_a_bad_motor_file_is_marked_on_its_field(client: TestClient) -> None:
+    values = example_form()
+    values["flight_rail_length_ft"] = "20"
+    files = {"motor_file": ("bad.eng", "not a motor file\n", "text/plain")}
+    response = client.post("/assess", data=values, files=files)
+    assert response.status_code == 422
+    assert 'aria-invalid="true"' in field_tag(response.text, "motor_file")
+    assert error_text(response.text, "motor_file")
+    values["motor_designation"] = "K450"  # a designation alone is not a motor
+    alone = client.post("/assess", data=values)
+    assert "upload the motor's .eng file" in error_text(alone.text, "motor_file")
