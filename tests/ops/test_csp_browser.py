@@ -5,6 +5,7 @@ style: the pages link Plotly's stylesheets under the ids plotly.js looks for, so
 
 from __future__ import annotations
 
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 from typing import Any
 
@@ -23,15 +24,10 @@ document.addEventListener('securitypolicyviolation', (e) => window.__csp.push({
 """
 
 
-@pytest.mark.browser
-def test_results_page_under_the_policy(ops_app: FastAPI) -> None:
-    if not CHROMIUM.exists():
-        pytest.skip("Debian's chromium is not installed at /usr/bin/chromium")
-    if "/assess" not in route_paths(ops_app):
-        pytest.skip("no results page (POST /assess) yet")
+def _visit_results(base: str) -> tuple[list[str], list[dict[str, Any]]]:
     from playwright.sync_api import sync_playwright
 
-    with live_server(ops_app) as base, sync_playwright() as pw:
+    with sync_playwright() as pw:
         browser = pw.chromium.launch(executable_path=str(CHROMIUM), args=LAUNCH_ARGS)
         try:
             page = browser.new_page()
@@ -45,5 +41,17 @@ def test_results_page_under_the_policy(ops_app: FastAPI) -> None:
             violations: list[dict[str, Any]] = page.evaluate("window.__csp")
         finally:
             browser.close()
+    return errors, violations
+
+
+@pytest.mark.browser
+def test_results_page_under_the_policy(ops_app: FastAPI) -> None:
+    if not CHROMIUM.exists():
+        pytest.skip("Debian's chromium is not installed at /usr/bin/chromium")
+    if "/assess" not in route_paths(ops_app):
+        pytest.skip("no results page (POST /assess) yet")
+    with live_server(ops_app) as base, ThreadPoolExecutor(1) as pool:
+        # Its own thread: the browser tests' session may hold Playwright's loop in this one.
+        errors, violations = pool.submit(_visit_results, base).result(timeout=180)
     assert errors == [], errors  # no script broke (an eval blocked by the CSP would throw)
     assert violations == [], violations
