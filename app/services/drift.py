@@ -66,6 +66,7 @@ from app.services.convert import (
 MODEL_VERSION = f"rso-drift/1 (app {__version__})"
 FT = 0.3048
 TOUCHDOWN_ENERGY_NOTE_J = 75.0
+WIND_NOTE_PREFIX = "wind data: "
 SIMULATION_FIELDS = {
     "kind": "simulation.error_model",
     "correlation_length_m": "simulation.correlation_length_m",
@@ -302,6 +303,10 @@ def _warnings(
         )
     if errors.k_random == 0 and errors.k_variability == 0:
         out.append("k_random and k_variability are 0: every sample is the mean path")
+    # What the wind parser assumed or flagged (FB 7799 "199 kt or more", 9900 taken as
+    # 5 kt, levels skipped or merged): the RSO sees it with the answer, not only on the form.
+    if plan.wind is not None:
+        out.extend(f"{WIND_NOTE_PREFIX}{note}" for note in plan.wind.notes)
     return out
 
 
