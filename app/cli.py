@@ -1,7 +1,10 @@
-"""The command line: ``rsoplan drift/ballistic/assess PLAN``, ``example`` and ``serve``.
+"""The command line: ``rsoplan drift/ballistic/assess/window PLAN``, ``wind``, ``example`` and
+``serve``.
 
 It calls the same services as the web, so a plan gives the same answer in both. A bad plan
-prints one ``field: message`` line per error on stderr and exits with status 2.
+(or wind file, hours file, date) prints one ``error: field: message`` line per error on
+stderr and exits with status 2; an outside service that cannot be reached (the forecast of
+``rsoplan window --date``) exits with status 3. Nothing is printed on stdout then.
 """
 
 from __future__ import annotations
@@ -9,39 +12,107 @@ from __future__ import annotations
 import argparse
 import importlib
 import json
+import sqlite3
 import sys
+from collections.abc import Callable
+from datetime import date, datetime
 from pathlib import Path
 from typing import Any
 
-from pydantic import BaseModel, ValidationError
+from pydantic import BaseModel, TypeAdapter, ValidationError
 
-from app.errors import FieldError, PlanError
+from app.config import Settings, get_settings
+from app.errors import FieldError, PlanError, ServiceUnavailable
 from app.examples import example_plan
-from app.schemas.plan import Plan
+from app.schemas.plan import Plan, Wind
+from app.schemas.window import WindowAnswer, WindowHourIn
+from app.store import Store
 from app.web.errors import field_errors_from_pydantic
 
 EXIT_BAD_INPUT = 2
+EXIT_UNAVAILABLE = 3
+
+MotorLookup = Callable[[str], str | None]
+_HOURS = TypeAdapter(list[WindowHourIn])
+
+
+def _read_text(source: str, field: str) -> str:
+    """The text of a file or of stdin (``-``): UTF-8 (with or without a BOM), else Latin-1."""
+    try:
+        data = sys.stdin.buffer.read() if source == "-" else Path(source).read_bytes()
+    except OSError as exc:
+        raise PlanError.single(field, f"cannot read {source}: {exc.strerror}") from exc
+    for encoding in ("utf-8-sig", "latin-1"):
+        try:
+            text = data.decode(encoding)
+        except UnicodeDecodeError:
+            continue
+        if "\x00" not in text:
+            return text
+    raise PlanError.single(field, f"{source} is not a text file")
+
+
+def _read_json(source: str, field: str) -> Any:
+    text = _read_text(source, field)
+    try:
+        return json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise PlanError.single(
+            field, f"not JSON: {exc.msg} at line {exc.lineno} column {exc.colno}"
+        ) from exc
 
 
 def _read_plan(source: str) -> Plan:
     """A plan from a file, ``-`` (stdin) or ``example`` (the built-in example)."""
-    if source == "example":
-        data: Any = example_plan()
-    else:
-        try:
-            text = sys.stdin.read() if source == "-" else Path(source).read_text("utf-8")
-        except OSError as exc:
-            raise PlanError.single("plan", f"cannot read {source}: {exc.strerror}") from exc
-        try:
-            data = json.loads(text)
-        except json.JSONDecodeError as exc:
-            raise PlanError.single(
-                "plan", f"not JSON: {exc.msg} at line {exc.lineno} column {exc.colno}"
-            ) from exc
+    data: Any = example_plan() if source == "example" else _read_json(source, "plan")
     try:
         return Plan.model_validate(data)
     except ValidationError as exc:
         raise PlanError(field_errors_from_pydantic(exc.errors())) from exc
+
+
+def _settings() -> Settings:
+    try:
+        return get_settings()
+    except ValidationError as exc:
+        raise PlanError(
+            FieldError(f"settings.{e.field}", e.message)
+            for e in field_errors_from_pydantic(exc.errors())
+        ) from exc
+
+
+def _db_path(args: argparse.Namespace) -> Path:
+    return Path(args.db) if getattr(args, "db", None) else _settings().db_path
+
+
+def motor_lookup(path: Path) -> MotorLookup:
+    """Uploaded motors (``motor.motor_id``) read from the app's SQLite file at ``path``.
+
+    The file is opened only when a plan names an uploaded motor, and only read: a missing
+    file is not created (and not migrated), it is an error naming ``motor.motor_id``.
+    """
+
+    def lookup(motor_id: str) -> str | None:
+        where = f"{path} (RSO_DB_PATH or --db)"
+        if not path.is_file():
+            raise PlanError.single(
+                "motor.motor_id",
+                f"{motor_id!r} names an uploaded motor, but there is no database at {where}: "
+                "point --db at the app's database, or give the motor as motor.eng text",
+            )
+        try:
+            text = Store(path).get_motor(motor_id)
+        except sqlite3.Error as exc:
+            raise PlanError.single(
+                "motor.motor_id", f"cannot read the uploaded motors from {where}: {exc}"
+            ) from exc
+        if text is None:
+            raise PlanError.single(
+                "motor.motor_id", f"no uploaded motor {motor_id!r} in the database at {where}"
+            )
+        return text
+
+    return lookup
 
 
 def _service(name: str) -> Any:
@@ -55,16 +126,118 @@ def _print_answer(answer: BaseModel, summary: str | None) -> None:
         print(answer.model_dump_json(indent=2))
 
 
+def _write(path: str, text: str, option: str) -> None:
+    try:
+        Path(path).write_text(text, encoding="utf-8")
+    except OSError as exc:
+        raise PlanError.single(option, f"cannot write {path}: {exc.strerror}") from exc
+
+
 def _run_model(args: argparse.Namespace) -> None:
     plan = _read_plan(args.plan)
     service = _service(args.command)
-    answer = service.run(plan)
-    _print_answer(answer, service.summary(answer) if args.summary else None)
+    if args.command == "drift":
+        answer = service.run(plan)
+    else:
+        answer = service.run(plan, motors=motor_lookup(_db_path(args)))
+    exports: list[tuple[str, str, str]] = []
     if args.command == "assess":
+        # Both exports are made before anything is written or printed: a plan that cannot
+        # be exported (KML without the site's lat/lon) leaves no half-written files.
         if args.geojson:
-            Path(args.geojson).write_text(json.dumps(service.zones_geojson(answer), indent=2))
+            text = json.dumps(service.zones_geojson(answer), indent=2)
+            exports.append((args.geojson, text, "--geojson"))
         if args.kml:
-            Path(args.kml).write_text(service.zones_kml(answer), encoding="utf-8")
+            exports.append((args.kml, service.zones_kml(answer), "--kml"))
+    for path, text, option in exports:
+        _write(path, text, option)
+    _print_answer(answer, service.summary(answer) if args.summary else None)
+
+
+def _day(text: str) -> date:
+    """An argparse type: YYYY-MM-DD."""
+    try:
+        return date.fromisoformat(text)
+    except ValueError as exc:
+        raise argparse.ArgumentTypeError(f"not a date YYYY-MM-DD: {text!r}") from exc
+
+
+def _wind(args: argparse.Namespace) -> None:
+    from app.services import wind as wind_service
+
+    text = _read_text(args.file, "file")
+    wind = wind_service.parse(
+        args.format,
+        text,
+        args.station,
+        reference_date=args.date,
+        altitude_unit=args.altitude_unit,
+        speed_unit=args.speed_unit,
+    )
+    print(wind.model_dump_json(indent=2))
+    for note in wind.notes:
+        print(f"note: {note}", file=sys.stderr)
+
+
+def _hours(source: str) -> list[tuple[datetime, Wind]]:
+    """A JSON list of ``{time, wind}`` (as POST /api/v1/window takes), or the answer of
+    POST /api/v1/wind/forecast (``{"hours": [...]}``)."""
+    data = _read_json(source, "hours")
+    if isinstance(data, dict) and set(data) == {"hours"}:
+        data = data["hours"]
+    if not isinstance(data, list):
+        raise PlanError.single(
+            "hours", f"{source}: expected a JSON list of {{time, wind}} (or {{'hours': [...]}})"
+        )
+    try:
+        parsed = _HOURS.validate_python(data)
+    except ValidationError as exc:
+        raise PlanError(
+            FieldError(f"hours.{e.field}", e.message)
+            for e in field_errors_from_pydantic(exc.errors())
+        ) from exc
+    return [(h.time, h.wind) for h in parsed]
+
+
+def _window(args: argparse.Namespace) -> None:
+    from app.services import assess
+    from app.services import window as window_service
+
+    plan = _read_plan(args.plan)
+    if args.hours is not None:
+        hours = _hours(args.hours)
+    else:
+        settings = _settings()
+        hours = window_service.forecast_hours(
+            plan,
+            args.date,
+            base_url=settings.forecast_url,
+            timeout_s=settings.forecast_timeout_s,
+        )
+    motors = motor_lookup(_db_path(args))
+    answer = window_service.run(plan, hours, assess=lambda p: assess.run(p, motors=motors))
+    _print_answer(answer, window_table(answer) if args.summary else None)
+
+
+def window_table(answer: WindowAnswer) -> str:
+    """``rsoplan window --summary``: the day's count, then one row per hour."""
+    rows = [("hour (UTC)", "status", "surface wind", "mean landing")]
+    for h in answer.hours:
+        s = h.surface_wind
+        if s.speed_mph is None:
+            wind = "unknown"
+        else:
+            limit = "over" if s.within_limit is False else "within"
+            wind = f"{s.speed_mph:.1f} mph ({limit} {s.limit_mph:g})"
+        m = h.mean_landing
+        landing = "-" if m is None else f"{m.range_m:,.0f} m at {m.bearing_deg:.0f} deg"
+        rows.append((f"{h.time:%Y-%m-%d %H:%MZ}", h.status, wind, landing))
+    widths = [max(len(row[i]) for row in rows) for i in range(3)]
+    lines = [answer.summary]
+    for row in rows:
+        cells = [cell.ljust(width) for cell, width in zip(row[:3], widths, strict=True)]
+        lines.append("  ".join([*cells, row[3]]))
+    return "\n".join(lines)
 
 
 def _example(_args: argparse.Namespace) -> None:
@@ -77,8 +250,13 @@ def _serve(args: argparse.Namespace) -> None:
     serve(host=args.host, port=args.port, db_path=args.db)
 
 
+DB_HELP = "SQLite file of the app, for uploaded motors (motor.motor_id); default RSO_DB_PATH"
+
+
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="rsoplan", description=__doc__)
+    parser = argparse.ArgumentParser(
+        prog="rsoplan", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
     sub = parser.add_subparsers(dest="command", required=True)
     helps = {
         "drift": "the wind-drift Monte Carlo of the descent",
@@ -89,10 +267,61 @@ def build_parser() -> argparse.ArgumentParser:
         p = sub.add_parser(name, help=text)
         p.add_argument("plan", help="plan JSON file, '-' for stdin, or 'example'")
         p.add_argument("--summary", action="store_true", help="a short human summary")
+        if name != "drift":
+            p.add_argument("--db", metavar="FILE", default=None, help=DB_HELP)
         if name == "assess":
-            p.add_argument("--geojson", metavar="FILE", help="write the zones as GeoJSON")
-            p.add_argument("--kml", metavar="FILE", help="write the zones as KML")
+            p.add_argument(
+                "--geojson", metavar="FILE", help="write the zones as GeoJSON (lon/lat or metres)"
+            )
+            p.add_argument(
+                "--kml", metavar="FILE", help="write the zones as KML (needs site.lat, site.lon)"
+            )
         p.set_defaults(func=_run_model)
+
+    from app.services.wind import FORMATS
+
+    wind = sub.add_parser(
+        "wind",
+        help="parse a wind file into the plan's wind block (as POST /api/v1/wind/parse)",
+        description="Formats: " + "; ".join(f"{k}: {v}" for k, v in FORMATS.items()),
+    )
+    wind.add_argument("format", metavar="FORMAT", help=" | ".join(FORMATS))
+    wind.add_argument("file", metavar="FILE", help="the wind file, or '-' for stdin")
+    wind.add_argument("--station", default=None, help="station (FB: required; others: a label)")
+    wind.add_argument(
+        "--date",
+        type=_day,
+        default=None,
+        help="YYYY-MM-DD: dates an F214 window without a date, an FB bulletin's day",
+    )
+    wind.add_argument("--altitude-unit", choices=("ft", "m"), default=None, help="CSV only")
+    wind.add_argument(
+        "--speed-unit", choices=("kt", "mph", "ms", "kmh"), default=None, help="CSV only"
+    )
+    wind.set_defaults(func=_wind)
+
+    window = sub.add_parser(
+        "window", help="the decision and green zone for each hour of a day (launch window)"
+    )
+    window.add_argument("plan", help="plan JSON file, '-' for stdin, or 'example'")
+    when = window.add_mutually_exclusive_group(required=True)
+    when.add_argument(
+        "--date",
+        type=_day,
+        default=None,
+        help="YYYY-MM-DD: fetch the day's forecast for site.lat/lon (RSO_FORECAST_URL)",
+    )
+    when.add_argument(
+        "--hours",
+        metavar="FILE",
+        default=None,
+        help="JSON list of {time, wind} (as POST /api/v1/window takes, or the answer of "
+        "POST /api/v1/wind/forecast)",
+    )
+    window.add_argument("--summary", action="store_true", help="one line per hour")
+    window.add_argument("--db", metavar="FILE", default=None, help=DB_HELP)
+    window.set_defaults(func=_window)
+
     ex = sub.add_parser("example", help="print the built-in example plan")
     ex.set_defaults(func=_example)
     serve = sub.add_parser("serve", help="run the web app")
@@ -111,6 +340,9 @@ def main(argv: list[str] | None = None) -> int:
         for err in exc.errors:
             print(_format_error(err), file=sys.stderr)
         return EXIT_BAD_INPUT
+    except ServiceUnavailable as exc:
+        print(f"error: service unavailable: {exc}", file=sys.stderr)
+        return EXIT_UNAVAILABLE
     return 0
 
 
