@@ -39,7 +39,12 @@ _HOURS = TypeAdapter(list[WindowHourIn])
 def _read_text(source: str, field: str) -> str:
     """The text of a file or of stdin (``-``): UTF-8 (with or without a BOM), else Latin-1."""
     try:
-        data = sys.stdin.buffer.read() if source == "-" else Path(source).read_bytes()
+        if source != "-":
+            data = Path(source).read_bytes()
+        elif hasattr(sys.stdin, "buffer"):
+            data = sys.stdin.buffer.read()
+        else:  # a text stream without bytes under it (an embedding program's StringIO)
+            return str(sys.stdin.read())
     except OSError as exc:
         raise PlanError.single(field, f"cannot read {source}: {exc.strerror}") from exc
     for encoding in ("utf-8-sig", "latin-1"):
@@ -140,17 +145,24 @@ def _run_model(args: argparse.Namespace) -> None:
         answer = service.run(plan)
     else:
         answer = service.run(plan, motors=motor_lookup(_db_path(args)))
-    exports: list[tuple[str, str, str]] = []
+    exports: list[tuple[str, str, str, str]] = []
     if args.command == "assess":
         # Both exports are made before anything is written or printed: a plan that cannot
         # be exported (KML without the site's lat/lon) leaves no half-written files.
         if args.geojson:
             text = json.dumps(service.zones_geojson(answer), indent=2)
-            exports.append((args.geojson, text, "--geojson"))
+            frame = (
+                "lon/lat, RFC 7946"
+                if answer.frame == "lonlat"
+                else "local metres east/north of the site: it has no lat/lon; not RFC 7946"
+            )
+            exports.append((args.geojson, text, "--geojson", frame))
         if args.kml:
-            exports.append((args.kml, service.zones_kml(answer), "--kml"))
-    for path, text, option in exports:
+            exports.append((args.kml, service.zones_kml(answer), "--kml", "lon/lat"))
+    for path, text, option, _frame in exports:
         _write(path, text, option)
+    for path, _text, _option, frame in exports:
+        print(f"wrote {path} ({frame})", file=sys.stderr)
     _print_answer(answer, service.summary(answer) if args.summary else None)
 
 

@@ -428,6 +428,10 @@ def test_geojson_in_metres_without_coordinates(
     code, out, err = _run(capsys, ["assess", "example", "--summary", "--geojson", str(geojson)])
     assert code == 0, err
     assert out.startswith("BROHP 2006 spreadsheet example: JUDGEMENT")
+    assert (
+        err == f"wrote {geojson} (local metres east/north of the site: it has no lat/lon; "
+        "not RFC 7946)\n"
+    )
     data = json.loads(geojson.read_text())
     assert data["type"] == "FeatureCollection" and data["frame"] == "local_m"
     answer = assess.run(Plan.model_validate(example_plan()))
@@ -455,3 +459,35 @@ def test_an_unwritable_export_path_is_an_error(
     code, out, err = _run(capsys, ["assess", "example", "--geojson", str(target)])
     assert code == 2 and out == ""
     assert err.startswith(f"error: --geojson: cannot write {target}")
+
+
+def test_both_exports_with_coordinates(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], site_plan: Any
+) -> None:
+    geojson, kml = tmp_path / "z.geojson", tmp_path / "z.kml"
+    argv = ["assess", _write(tmp_path, site_plan), "--geojson", str(geojson), "--kml", str(kml)]
+    code, out, err = _run(capsys, argv)
+    assert code == 0, err
+    assert json.loads(out)["frame"] == "lonlat"
+    assert err.splitlines() == [f"wrote {geojson} (lon/lat, RFC 7946)", f"wrote {kml} (lon/lat)"]
+    data = json.loads(geojson.read_text())
+    assert "frame" not in data or data["frame"] == "lonlat"
+    red = next(f for f in data["features"] if f["properties"].get("zone") == "red")
+    lon, lat = red["geometry"]["coordinates"][0][0]
+    assert -3.0 < lon < -2.0 and 51.0 < lat < 52.0
+    assert kml.read_text(encoding="utf-8").lstrip().startswith("<?xml")
+    assert "<kml" in kml.read_text(encoding="utf-8")
+
+
+@pytest.mark.parametrize("binary", [True, False])
+def test_a_plan_from_stdin(
+    capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch, binary: bool
+) -> None:
+    import io
+
+    text = json.dumps(example_plan())
+    stream = io.TextIOWrapper(io.BytesIO(text.encode())) if binary else io.StringIO(text)
+    monkeypatch.setattr("sys.stdin", stream)
+    code, out, err = _run(capsys, ["ballistic", "-", "--summary"])
+    assert code == 0, err
+    assert out.startswith("Ballistic range (paper), launch angle 5 deg:")
