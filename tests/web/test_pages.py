@@ -625,3 +625,25 @@ def test_a_bad_motor_file_is_marked_on_its_field(client: TestClient) -> None:
     values["motor_designation"] = "K450"  # a designation alone is not a motor
     alone = client.post("/assess", data=values)
     assert "upload the motor's .eng file" in error_text(alone.text, "motor_file")
+
+
+def test_range_curve_shows_the_nearest_dwelling_and_the_angle_limit(client: TestClient) -> None:
+    values = example_form()
+    values["site_dwelling_m"] = "4000"
+    response = client.post("/assess", data=values)
+    assert response.status_code == 200
+    curve = figures_of(response.text)["range"]
+    names = [t["name"] for t in curve["data"]]
+    assert "nearest dwelling (4.00 km)" in names
+    limit = client.post("/assess.json", data=values).json()["ballistic"]["max_launch_angle_deg"]
+    assert curve["layout"]["shapes"][0]["x0"] == limit
+    assert f"max launch angle ({limit:.1f} deg)" in names
+
+
+@pytest.mark.parametrize("samples", ["1", "2"])
+def test_tiny_sample_counts_still_give_a_page(client: TestClient, samples: str) -> None:
+    values = example_form()
+    values["sim_samples"] = samples
+    response = client.post("/assess", data=values)
+    assert response.status_code == 200, response.text[:300]
+    assert "Traceback" not in response.text and "internal error" not in response.text
