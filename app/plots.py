@@ -220,7 +220,12 @@ def feature_traces_local(features: Sequence[Mapping[str, Any]]) -> list[dict[str
                 "text": text,
                 "name": style["name"],
                 "mode": "markers" if only_points else "lines",
-                "marker": {"color": style["colour"], "symbol": style["symbol"], "size": 10},
+                "marker": {
+                    "color": style["colour"],
+                    "symbol": style["symbol"],
+                    "size": 12,
+                    "line": {"color": "#ffffff", "width": 1.5},
+                },
                 "line": {"color": style["colour"], "width": 2},
                 "hovertemplate": "%{text}<extra>" + style["name"] + "</extra>",
                 "meta": {"role": "feature", "kind": kind},
@@ -285,9 +290,11 @@ def zones_figure(
             )
         )
     sub_e, sub_n = _sub_apogee(drift, apogee_offset_m)
-    traces += feature_traces_local(features_local)
     traces.append(_marker(sub_e, sub_n, "Sub-apogee point", "#6a1b9a", "triangle-up", 16, "apogee"))
     traces.append(_marker(0.0, 0.0, "Launch site", "#000000", "star", 14, "site"))
+    # Site features last, on top: a house under the mean landing point must stay visible.
+    traces += feature_traces_local(features_local)
+    legend_rows = math.ceil(len(traces) / 2)
     layout = _layout(
         "Zones around the launch site",
         xaxis=_axis("km east of the launch site", constrain="domain"),
@@ -295,7 +302,7 @@ def zones_figure(
         # The legend sits at the bottom of the figure, under the axis title, whatever the
         # plot's height (container coordinates; the margin leaves it room).
         legend={"orientation": "h", "x": 0, "y": 0, "yref": "container", "yanchor": "bottom"},
-        margin={"l": 70, "r": 10, "t": 50, "b": 150},
+        margin={"l": 70, "r": 10, "t": 50, "b": 70 + 22 * legend_rows},
     )
     return {"data": traces, "layout": layout, "config": CONFIG}
 
