@@ -74,6 +74,11 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         version=__version__,
         description="Wind drift, ballistic zones and launch / no-launch rules for HPR flights.",
         lifespan=lifespan,
+        # FastAPI's Swagger UI and ReDoc pages load their scripts from a CDN: on the field
+        # laptop (offline, and under our same-origin CSP) they would be blank. The OpenAPI
+        # description itself is served at /openapi.json.
+        docs_url=None,
+        redoc_url=None,
     )
     app.state.settings = settings
     app.state.runner = runner

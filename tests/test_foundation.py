@@ -21,3 +21,10 @@ def test_settings_read_environment(monkeypatch: Any) -> None:
     s = get_settings()
     assert s.max_samples == 123
     assert s.port == 9001
+
+
+def test_no_docs_page_that_needs_a_cdn(client: TestClient) -> None:
+    # Swagger UI / ReDoc fetch their scripts from a CDN; the field laptop is offline.
+    assert client.get("/docs").status_code == 404
+    assert client.get("/redoc").status_code == 404
+    assert client.get("/openapi.json").json()["info"]["title"] == "RSO Planner"
