@@ -5,6 +5,7 @@ Screenshots go to test-artifacts/ (1366x768 laptop, 800x1280 ten-inch tablet).
 
 from __future__ import annotations
 
+import json
 import struct
 import zlib
 from typing import Any
@@ -186,3 +187,33 @@ def test_results_print_as_an_a4_data_pack(server: str, desktop: RecordedPage) ->
     page.pdf(path=str(pdf), format="A4", print_background=True)
     assert pdf.stat().st_size > 20_000
     assert desktop.outside_requests() == []
+
+
+def test_a_house_in_the_green_zone_is_no_go_and_drawn(server: str, desktop: RecordedPage) -> None:
+    page = desktop.page
+    page.goto(server + "/")
+    # the example lands about 1.3 km west and 0.75 km south of the site
+    features = {
+        "type": "FeatureCollection",
+        "frame": "local_m",
+        "features": [
+            {
+                "type": "Feature",
+                "properties": {"kind": "dwelling", "name": "Hill Farm"},
+                "geometry": {"type": "Point", "coordinates": [-1300, -750]},
+            }
+        ],
+    }
+    page.fill("#f-features_geojson", json.dumps(features))
+    _submit(page)
+    page.wait_for_selector("#plot-landing[data-rendered=true]", timeout=PLOT_TIMEOUT_MS)
+    assert page.locator("#decision-status").inner_text().strip() == "NO GO"
+    assert "Hill Farm" in page.locator("#decision").inner_text()
+    assert "feature" in _roles(page, "plot-landing")
+    # drawn: one SVG trace per data trace, the house among them
+    assert page.locator("#plot-landing .scatterlayer .trace").count() == len(
+        _roles(page, "plot-landing")
+    )
+    desktop.screenshot("results-no-go-1366x768.png")
+    assert desktop.outside_requests() == []
+    assert desktop.console_errors == []
