@@ -23,7 +23,6 @@ from fastapi.staticfiles import StaticFiles
 from pydantic import ValidationError
 from starlette.datastructures import FormData, UploadFile
 
-from app import __version__
 from app.errors import FieldError, PlanError
 from app.examples import example_plan
 from app.paths import plotly_js, static_dir
@@ -360,6 +359,3 @@ def maplibre_stylesheet() -> Response:
 def mount_static(app: FastAPI) -> None:
     """Serve static/ at /static (after the routers, so the plotly route above wins)."""
     app.mount("/static", StaticFiles(directory=str(static_dir())), name="static")
-
-
-__all__ = ["router", "mount_static", "__version__"]
