@@ -491,3 +491,24 @@ def test_a_plan_from_stdin(
     code, out, err = _run(capsys, ["ballistic", "-", "--summary"])
     assert code == 0, err
     assert out.startswith("Ballistic range (paper), launch angle 5 deg:")
+
+
+def test_window_flies_an_uploaded_motor(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], uploaded: tuple[Path, str]
+) -> None:
+    db, motor_id = uploaded
+    plan_file = _write(tmp_path, _motor_plan({"motor_id": motor_id}))
+    hours_file = _write(tmp_path, _hours()[:1], "hours.json")
+    code, out, err = _run(capsys, ["window", plan_file, "--hours", hours_file, "--db", str(db)])
+    assert code == 0, err
+    by_id = json.loads(out)
+    text_file = _write(tmp_path, _motor_plan({"eng": K450}), "text_plan.json")
+    code, out, err = _run(capsys, ["window", text_file, "--hours", hours_file])
+    assert code == 0, err
+    assert by_id == json.loads(out)  # the stored motor is the one flown
+    missing = tmp_path / "absent.sqlite3"
+    argv = ["window", plan_file, "--hours", hours_file, "--db", str(missing)]
+    code, out, err = _run(capsys, argv)
+    assert code == 2 and out == ""
+    assert err.startswith("error: motor.motor_id: 2026-06-13 10:00Z: ")
+    assert not missing.exists()
