@@ -14,8 +14,11 @@
 
 from __future__ import annotations
 
+import asyncio
+import functools
 import json
 import logging
+from typing import Any
 
 from fastapi import APIRouter, FastAPI, Request
 from fastapi.responses import FileResponse, HTMLResponse, JSONResponse, Response
@@ -27,12 +30,13 @@ from app.errors import FieldError, PlanError
 from app.examples import example_plan
 from app.paths import plotly_js, static_dir
 from app.schemas.plan import Plan
+from app.services import assess as assess_service
 from app.services import wind as wind_service
 from app.services.ballistic import MotorLookup
 from app.web import forms
 from app.web.deps import RunnerDep, SettingsDep, check_sample_cap
 from app.web.errors import error_body, field_errors_from_pydantic
-from app.web.results import Results, build_results, zones_download
+from app.web.results import STATUS_WORDS, Results, build_results, zones_download
 from app.web.runner import Busy, TimedOut
 from app.web.templating import render
 from app.web.vendor import maplibre_style, plotly_css
@@ -70,10 +74,16 @@ def _wants_json(request: Request) -> bool:
     return "application/json" in accept and "text/html" not in accept
 
 
-def _form_page(request: Request, state: forms.FormState, status_code: int = 200) -> HTMLResponse:
+def _form_page(
+    request: Request,
+    state: forms.FormState,
+    status_code: int = 200,
+    example: dict[str, Any] | None = None,
+) -> HTMLResponse:
     error_names = set(state.errors)
     context = {
         "active": "form",
+        "example": example,
         "form": state,
         "groups": {
             "site": forms.SITE,
@@ -95,18 +105,38 @@ def _form_page(request: Request, state: forms.FormState, status_code: int = 200)
     return render(request, "index.html", context, status_code)
 
 
+@functools.cache
+def _example_answer() -> dict[str, Any]:
+    """The assess answer of the built-in example, computed once per process.
+
+    The example is fixed and seeded, so its answer never changes; the first page shows it
+    without waiting for a press of Assess. It runs outside the bounded simulation runner so
+    that the form still opens while every simulation slot is busy.
+    """
+    answer = assess_service.run(Plan.model_validate(example_plan()))
+    data: dict[str, Any] = answer.model_dump(mode="json")
+    return data
+
+
+async def _form_twin() -> dict[str, Any]:
+    return {"plan": example_plan(), "answer": await asyncio.to_thread(_example_answer)}
+
+
 @router.get("/", response_class=HTMLResponse, include_in_schema=False)
-def form_page(request: Request) -> Response:
-    """The plan form, opened on the built-in example so one click gives a real answer."""
-    plan = example_plan()
+async def form_page(request: Request) -> Response:
+    """The plan form, opened on the built-in example, with the example's own answer."""
+    twin = await _form_twin()
     if _wants_json(request):
-        return JSONResponse({"plan": plan})
-    return _form_page(request, forms.form_from_plan(plan))
+        return JSONResponse(twin)
+    decision = twin["answer"]["decision"]
+    words, meaning = STATUS_WORDS[decision["status"]]
+    example = {"decision": decision, "words": words, "meaning": meaning}
+    return _form_page(request, forms.form_from_plan(twin["plan"]), example=example)
 
 
 @router.get("/index.json", include_in_schema=False)
-def form_page_json() -> JSONResponse:
-    return JSONResponse({"plan": example_plan()})
+async def form_page_json() -> JSONResponse:
+    return JSONResponse(await _form_twin())
 
 
 UPLOADS = {"features_file": "features", "motor_file": "motor"}

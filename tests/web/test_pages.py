@@ -79,8 +79,20 @@ def test_form_opens_filled_with_the_example(client: TestClient) -> None:
 def test_form_has_a_json_twin(client: TestClient) -> None:
     twin = client.get("/", headers={"Accept": "application/json"})
     assert twin.status_code == 200
-    assert twin.json() == {"plan": example_plan()}
+    assert twin.json()["plan"] == example_plan()
     assert client.get("/index.json").json() == twin.json()
+    # The first page shows the example's own answer: the same one the API gives.
+    api = client.post("/api/v1/assess", json=example_plan()).json()
+    assert twin.json()["answer"] == api
+
+
+def test_first_page_shows_the_example_answer(client: TestClient) -> None:
+    page = html.unescape(client.get("/").text)
+    api = client.post("/api/v1/assess", json=example_plan()).json()
+    words = {"go": "GO", "no_go": "NO GO", "judgement": "RSO JUDGEMENT"}[api["decision"]["status"]]
+    assert f"Example as it stands: {words}" in page
+    for finding in api["decision"]["findings"]:
+        assert finding["message"] in page
 
 
 def test_pages_link_only_to_this_server(client: TestClient) -> None:
