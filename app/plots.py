@@ -559,46 +559,41 @@ def descent_figures(answer_drift: Mapping[str, Any]) -> tuple[Figure, Figure] | 
     alt_ft = np.array([p["altitude_m_amsl"] for p in profile], dtype=np.float64) / FT
     time_s = np.array([p["time_s"] for p in profile], dtype=np.float64)
     speed_fps = np.array([p["speed_ms"] for p in profile], dtype=np.float64) / FT
-    line = {"type": "scatter", "mode": "lines", "line": {"color": "#1f5fbf", "width": 2.5}}
-    time_fig = {
-        "data": [
-            {
-                **line,
-                "x": _round(time_s, 1),
-                "y": _round(alt_ft, 0),
-                "name": "descent",
-                "hovertemplate": "%{x:.0f} s at %{y:.0f} ft<extra></extra>",
-            }
-        ],
-        "layout": _layout(
-            "Descent: time by altitude",
-            xaxis=_axis("time from apogee (s)", rangemode="tozero"),
-            yaxis=_axis("altitude (ft AMSL)"),
-            showlegend=False,
-            margin={"l": 75, "r": 20, "t": 50, "b": 60},
+
+    def by_altitude(x: FloatArray, x_title: str, title: str, hover: str) -> Figure:
+        return {
+            "data": [
+                {
+                    "type": "scatter",
+                    "mode": "lines",
+                    "line": {"color": "#1f5fbf", "width": 2.5},
+                    "x": _round(x, 1),
+                    "y": _round(alt_ft, 0),
+                    "name": "descent",
+                    "hovertemplate": hover + "<extra></extra>",
+                }
+            ],
+            "layout": _layout(
+                title,
+                xaxis=_axis(x_title, rangemode="tozero"),
+                yaxis=_axis("altitude (ft AMSL)"),
+                showlegend=False,
+                margin={"l": 75, "r": 20, "t": 50, "b": 60},
+            ),
+            "config": CONFIG,
+        }
+
+    return (
+        by_altitude(
+            time_s, "time from apogee (s)", "Descent: time by altitude", "%{x:.0f} s at %{y:.0f} ft"
         ),
-        "config": CONFIG,
-    }
-    speed_fig = {
-        "data": [
-            {
-                **line,
-                "x": _round(speed_fps, 1),
-                "y": _round(alt_ft, 0),
-                "name": "descent",
-                "hovertemplate": "%{x:.1f} ft/s at %{y:.0f} ft<extra></extra>",
-            }
-        ],
-        "layout": _layout(
+        by_altitude(
+            speed_fps,
+            "descent speed (ft/s)",
             "Descent: speed by altitude",
-            xaxis=_axis("descent speed (ft/s)", rangemode="tozero"),
-            yaxis=_axis("altitude (ft AMSL)"),
-            showlegend=False,
-            margin={"l": 75, "r": 20, "t": 50, "b": 60},
+            "%{x:.1f} ft/s at %{y:.0f} ft",
         ),
-        "config": CONFIG,
-    }
-    return time_fig, speed_fig
+    )
 
 
 def range_figure(
