@@ -192,36 +192,45 @@ class SafetyCheck:
         return self.required if self.unit == "m" else None
 
 
+def _min_distance(
+    code: str, rule: str, required_m: float, value_m: float | None, what: str, field: str
+) -> SafetyCheck:
+    """A distance that must be at least ``required_m``; ``value_m`` None: not checked."""
+    if value_m is None:
+        message = f"not checked: needs {required_m:.0f} m; give {field}"
+        return SafetyCheck(code, rule, "m", required_m, None, None, message)
+    met = bool(value_m >= required_m)
+    verdict = "met" if met else "NOT met"
+    message = f"{verdict}: {what} {value_m:.0f} m, needs {required_m:.0f} m"
+    return SafetyCheck(code, rule, "m", required_m, value_m, met, message)
+
+
 def nar_site_size(expected_apogee_m: float, min_dimension_m: float | None) -> SafetyCheck:
     """NAR high power: the smallest site dimension >= max(1,500 ft, apogee / 2)."""
     _positive(expected_apogee_m, "expected_apogee_m")
-    required = max(MIN_CODE_DISTANCE_M, 0.5 * expected_apogee_m)
-    rule = "smallest site dimension >= the greater of 1,500 ft or half the expected apogee"
-    if min_dimension_m is None:
-        message = f"not checked: needs {required:.0f} m; give site.min_dimension_m"
-        return SafetyCheck("NAR_HPR_SITE", rule, "m", required, None, None, message)
-    met = bool(min_dimension_m >= required)
-    verdict = "met" if met else "NOT met"
-    message = f"{verdict}: site {min_dimension_m:.0f} m, needs {required:.0f} m"
-    return SafetyCheck("NAR_HPR_SITE", rule, "m", required, min_dimension_m, met, message)
+    return _min_distance(
+        "NAR_HPR_SITE",
+        "smallest site dimension >= the greater of 1,500 ft or half the expected apogee",
+        max(MIN_CODE_DISTANCE_M, 0.5 * expected_apogee_m),
+        min_dimension_m,
+        "site",
+        "site.min_dimension_m",
+    )
 
 
 def faa_101_25g(max_altitude_m: float, nearest_dwelling_m: float | None) -> SafetyCheck:
     """FAA 14 CFR 101.25(g): at least max(altitude / 4, 1,500 ft) from people and property
     not involved (compared with the distance to the nearest dwelling)."""
     _positive(max_altitude_m, "max_altitude_m")
-    required = max(MIN_CODE_DISTANCE_M, 0.25 * max_altitude_m)
-    rule = (
+    return _min_distance(
+        "FAA_101_25_G",
         "at least the greater of a quarter of the maximum expected altitude or 1,500 ft "
-        "from any person or property not involved"
+        "from any person or property not involved",
+        max(MIN_CODE_DISTANCE_M, 0.25 * max_altitude_m),
+        nearest_dwelling_m,
+        "nearest dwelling",
+        "site.distance_to_nearest_dwelling_m",
     )
-    if nearest_dwelling_m is None:
-        message = f"not checked: needs {required:.0f} m; give site.distance_to_nearest_dwelling_m"
-        return SafetyCheck("FAA_101_25_G", rule, "m", required, None, None, message)
-    met = bool(nearest_dwelling_m >= required)
-    verdict = "met" if met else "NOT met"
-    message = f"{verdict}: nearest dwelling {nearest_dwelling_m:.0f} m, needs {required:.0f} m"
-    return SafetyCheck("FAA_101_25_G", rule, "m", required, nearest_dwelling_m, met, message)
 
 
 def surface_wind_limit(surface_wind_ms: float | None) -> SafetyCheck:
