@@ -235,15 +235,9 @@ def _paper(plan: Plan, warnings: list[str]) -> tuple[PaperEstimate, list[RangePo
             f"flight.{given} alone is not used: the paper's eq. 1 needs both "
             "burnout_velocity_ms and time_to_apogee_s (the estimate uses the apogee alone)"
         )
-    if use_vt:
-        v, t = float(f.burnout_velocity_ms or 0.0), float(f.time_to_apogee_s or 0.0)
-        expected = float(bal.paper_range_m(theta, v, t))
-        ranges = bal.paper_range_m(curve, v, t)
-        formula = LABEL_PAPER_VT
-    else:
-        expected = float(bal.paper_range_from_apogee_m(theta, h))
-        ranges = bal.paper_range_from_apogee_m(curve, h)
-        formula = LABEL_PAPER_H
+    expected = float(_paper_ranges(plan, theta, use_vt))
+    ranges = _paper_ranges(plan, curve, use_vt)
+    formula = LABEL_PAPER_VT if use_vt else LABEL_PAPER_H
     max_range = bal.tartaglia_max_range_m(h)
     estimate = PaperEstimate(
         expected_range_m=expected,
@@ -253,6 +247,15 @@ def _paper(plan: Plan, warnings: list[str]) -> tuple[PaperEstimate, list[RangePo
     )
     points = [RangePoint(angle_deg=a, range_m=float(r)) for a, r in zip(curve, ranges, strict=True)]
     return estimate, points, use_vt
+
+
+def _paper_ranges(plan: Plan, angles_deg: float | list[float], use_vt: bool) -> FloatArray:
+    """The paper's eq. 1 at these angles: with the user's V and t, or from the apogee alone."""
+    f = plan.flight
+    if use_vt:
+        v, t = float(f.burnout_velocity_ms or 0.0), float(f.time_to_apogee_s or 0.0)
+        return bal.paper_range_m(angles_deg, v, t)
+    return bal.paper_range_from_apogee_m(angles_deg, f.apogee_m_agl)
 
 
 def _safety_codes(
@@ -325,7 +328,7 @@ def _run_paper(
     wc_angle = wc_range = None
     if f.surface_wind_ms is not None and v_rail is not None:
         wc_angle = bal.weathercock_angle_deg(f.surface_wind_ms, v_rail)
-        wc_range = _paper_range_at(plan, wc_angle, use_vt)
+        wc_range = float(_paper_ranges(plan, wc_angle, use_vt))
         methods["weathercock_angle_deg"] = "atan(w / v_rail), v_rail = flight.rail_exit_velocity_ms"
         methods["weathercock_range_m"] = paper.formula
     elif f.surface_wind_ms is not None:
@@ -387,14 +390,6 @@ def _user_inputs(plan: Plan) -> dict[str, str]:
         if getattr(f, key) is not None:
             out[key] = f"user input (flight.{key})"
     return out
-
-
-def _paper_range_at(plan: Plan, angle: float, use_vt: bool) -> float:
-    f = plan.flight
-    if use_vt:
-        v, t = float(f.burnout_velocity_ms or 0.0), float(f.time_to_apogee_s or 0.0)
-        return float(bal.paper_range_m(angle, v, t))
-    return float(bal.paper_range_from_apogee_m(angle, f.apogee_m_agl))
 
 
 def _run_numeric(
