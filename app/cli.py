@@ -212,7 +212,6 @@ def _hours(source: str) -> list[tuple[datetime, Wind]]:
 
 
 def _window(args: argparse.Namespace) -> None:
-    from app.services import assess
     from app.services import window as window_service
 
     plan = _read_plan(args.plan)
@@ -227,7 +226,7 @@ def _window(args: argparse.Namespace) -> None:
             timeout_s=settings.forecast_timeout_s,
         )
     motors = motor_lookup(_db_path(args))
-    answer = window_service.run(plan, hours, assess=lambda p: assess.run(p, motors=motors))
+    answer = window_service.run(plan, hours, motors=motors)
     _print_answer(answer, window_table(answer) if args.summary else None)
 
 

@@ -13,18 +13,19 @@ starts higher (an FB bulletin starts at 3,000 ft) falls back to the plan's own
 
 from __future__ import annotations
 
-import importlib
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from datetime import date, datetime
 from typing import Any
 
 import httpx
 
 from app.errors import FieldError, PlanError
-from app.schemas.assess import AssessAnswer, FindingOut, SiteOut
+from app.schemas.assess import FindingOut, SiteOut
 from app.schemas.plan import Plan, Wind
 from app.schemas.window import SurfaceWind, WindowAnswer, WindowHour
+from app.services import assess as assess_service
 from app.services import forecast
+from app.services.ballistic import MotorLookup
 
 SURFACE_WIND_LIMIT_MPH = 20.0
 MPH_MS = 0.44704
@@ -34,22 +35,15 @@ SPEED_TO_MS = {"kt": 1852.0 / 3600.0, "mph": MPH_MS, "ms": 1.0, "kmh": 1.0 / 3.6
 MAX_HOURS = 48
 FORECAST_TOP_MARGIN_M = 500.0
 
-AssessFn = Callable[[Plan], AssessAnswer]
-
-
-def default_assess() -> AssessFn:
-    """The assess service's ``run`` (imported on use: the window needs nothing else of it)."""
-    run: AssessFn = importlib.import_module("app.services.assess").run
-    return run
-
 
 def run(
-    plan: Plan, hours: Sequence[tuple[datetime, Wind]], *, assess: AssessFn | None = None
+    plan: Plan, hours: Sequence[tuple[datetime, Wind]], *, motors: MotorLookup | None = None
 ) -> WindowAnswer:
-    """Assess ``plan`` at each of ``hours`` and put the answers on one timeline."""
+    """Assess ``plan`` at each of ``hours`` and put the answers on one timeline.
+
+    ``motors`` looks up an uploaded motor's .eng text by id, as for the assess service."""
     check_hours(hours)
-    assess_fn = assess or default_assess()
-    results = [assess_hour(plan, when, wind, assess=assess_fn) for when, wind in hours]
+    results = [assess_hour(plan, when, wind, motors=motors) for when, wind in hours]
     return combine(plan, results)
 
 
@@ -126,12 +120,12 @@ def surface_wind(plan: Plan, wind: Wind) -> SurfaceWind:
 
 
 def assess_hour(
-    plan: Plan, when: datetime, wind: Wind, *, assess: AssessFn | None = None
+    plan: Plan, when: datetime, wind: Wind, *, motors: MotorLookup | None = None
 ) -> WindowHour:
     """One hour of the window (the unit of work the web runs on its runner)."""
     surface = surface_wind(plan, wind)
     try:
-        answer = (assess or default_assess())(hour_plan(plan, when, wind, surface.speed_ms))
+        answer = assess_service.run(hour_plan(plan, when, wind, surface.speed_ms), motors=motors)
     except PlanError as exc:
         raise PlanError(
             [FieldError(e.field, f"{when:%Y-%m-%d %H:%MZ}: {e.message}") for e in exc.errors]

@@ -308,7 +308,9 @@ def _plan_from(form: FormData) -> Plan:
 
 
 @router.post("/window", response_class=Response)
-async def window_form(request: Request, settings: SettingsDep, runner: RunnerDep) -> Response:
+async def window_form(
+    request: Request, settings: SettingsDep, runner: RunnerDep, store: StoreDep
+) -> Response:
     form = await request.form()
     check_page_write(request, form, login=False)
     echo = {k: _text(form, k) for k in ("plan", "source", "date", "hours")}
@@ -320,7 +322,8 @@ async def window_form(request: Request, settings: SettingsDep, runner: RunnerDep
         else:
             hours = await _forecast_hours(request, plan, _date(form, "date"), settings)
         window_service.check_hours(hours)
-        answer = window_service.combine(plan, await assess_hours(runner, plan, hours))
+        results = await assess_hours(runner, plan, hours, store.get_motor)
+        answer = window_service.combine(plan, results)
     except PlanError as exc:
         return _page(request, "wind_window.html", {"window": None}, echo, exc.errors)
     except ServiceUnavailable as exc:

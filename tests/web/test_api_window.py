@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import re
+from pathlib import Path
 from typing import Any
 
 import httpx
@@ -151,3 +152,46 @@ def test_times_without_an_offset_are_utc(client: TestClient, plan: dict[str, Any
     assert not any(
         f["rule"] == "information" and f["severity"] == "no_go" for f in hour["findings"]
     )
+
+
+K450 = (Path(__file__).resolve().parents[1] / "fixtures" / "motors" / "k450.eng").read_text()
+
+
+def _motor_plan(motor: dict[str, Any]) -> dict[str, Any]:
+    plan = example_plan()
+    plan["rocket"].update(dry_mass_kg=1.0, body_diameter_m=0.056)
+    plan["flight"].update(apogee_m_agl=2000.0, main_deploy_m_agl=300.0, rail_length_m=3.0)
+    plan["motor"] = motor
+    plan["ballistic"] = {"angles_deg": [0, 15, 30]}
+    return plan
+
+
+def test_window_flies_a_motor_uploaded_to_the_app(client: TestClient) -> None:
+    """As /assess does: was 422 'no motor store here' on motor.motor_id from the API and page."""
+    r = client.post("/api/v1/motors", files={"file": ("k450.eng", K450.encode(), "text/plain")})
+    assert r.status_code == 201, r.text
+    by_id = _motor_plan({"motor_id": r.json()["motors"][0]["id"]})
+    hours = [{"time": "2026-06-13T10:00:00Z", "wind": by_id["wind"]}]
+    answer = client.post("/api/v1/window", json={**by_id, "hours": hours})
+    assert answer.status_code == 200, answer.text
+    by_text = client.post("/api/v1/window", json={**_motor_plan({"eng": K450}), "hours": hours})
+    assert by_text.status_code == 200, by_text.text
+    assert answer.json() == by_text.json()  # the stored motor is the one flown
+    unknown = client.post(
+        "/api/v1/window", json={**_motor_plan({"motor_id": "nope"}), "hours": hours}
+    )
+    assert unknown.status_code == 422
+    [error] = unknown.json()["errors"]
+    assert error["field"] == "motor.motor_id" and "no uploaded motor 'nope'" in error["message"]
+
+    token = re.search(r'name="csrf_token" value="([^"]+)"', client.get("/window").text)
+    assert token
+    form = {
+        "csrf_token": token.group(1),
+        "plan": json.dumps(by_id),
+        "source": "hours",
+        "hours": json.dumps({"hours": hours}),
+    }
+    page = client.post("/window", data=form, headers={"accept": "application/json"})
+    assert page.status_code == 200, page.text
+    assert page.json()["window"] == answer.json()

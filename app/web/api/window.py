@@ -14,8 +14,9 @@ from app.errors import PlanError
 from app.schemas.plan import Plan, Wind
 from app.schemas.window import WindowAnswer, WindowHour, WindowRequest
 from app.services import window as service
+from app.services.ballistic import MotorLookup
 from app.web.api.wind import UNREACHABLE, TransportDep
-from app.web.deps import RunnerDep, SettingsDep, check_sample_cap
+from app.web.deps import RunnerDep, SettingsDep, StoreDep, check_sample_cap
 from app.web.runner import SimulationRunner
 
 router = APIRouter(prefix="/api/v1", tags=["window"])
@@ -23,7 +24,11 @@ router = APIRouter(prefix="/api/v1", tags=["window"])
 
 @router.post("/window", response_model=WindowAnswer, responses=UNREACHABLE)
 async def launch_window(
-    body: WindowRequest, settings: SettingsDep, runner: RunnerDep, transport: TransportDep
+    body: WindowRequest,
+    settings: SettingsDep,
+    runner: RunnerDep,
+    store: StoreDep,
+    transport: TransportDep,
 ) -> WindowAnswer:
     """The plan with ``hours`` ([{time, wind}], as /wind/forecast answers) or a ``date``
     (the site's forecast is fetched): per hour the status, green zone, mean landing point
@@ -32,19 +37,23 @@ async def launch_window(
     check_sample_cap(plan, settings)
     hours = await window_hours(body, plan, settings, transport)
     service.check_hours(hours)
-    return service.combine(plan, await assess_hours(runner, plan, hours))
+    return service.combine(plan, await assess_hours(runner, plan, hours, store.get_motor))
 
 
 async def assess_hours(
-    runner: SimulationRunner, plan: Plan, hours: list[tuple[datetime, Wind]]
+    runner: SimulationRunner,
+    plan: Plan,
+    hours: list[tuple[datetime, Wind]],
+    motors: MotorLookup | None,
 ) -> list[WindowHour]:
     """One runner job per hour, as many at once as the runner has workers: each job stays
-    inside the request timeout, and other users' runs interleave with a long window."""
+    inside the request timeout, and other users' runs interleave with a long window.
+    ``motors`` looks up an uploaded motor (``motor.motor_id``), the store's ``get_motor``."""
     slots = asyncio.Semaphore(max(1, runner.workers))
 
     async def one(when: datetime, wind: Wind) -> WindowHour:
         async with slots:
-            return await runner.run(service.assess_hour, plan, when, wind)
+            return await runner.run(service.assess_hour, plan, when, wind, motors=motors)
 
     return list(await asyncio.gather(*(one(when, wind) for when, wind in hours)))
 
