@@ -9,6 +9,7 @@ from fastapi import Depends, Request
 from app.config import Settings
 from app.errors import PlanError
 from app.schemas.plan import Plan
+from app.services.ballistic import MotorLookup
 from app.store import Store
 from app.web.runner import SimulationRunner
 
@@ -26,6 +27,12 @@ def get_runner(request: Request) -> SimulationRunner:
 def get_store(request: Request) -> Store:
     store: Store = request.app.state.store
     return store
+
+
+def motor_lookup(request: Request) -> MotorLookup | None:
+    """Uploaded motors (``motor.motor_id``) come from the app's store, when it has one."""
+    store = getattr(request.app.state, "store", None)
+    return store.get_motor if store is not None else None
 
 
 SettingsDep = Annotated[Settings, Depends(get_settings_dep)]

@@ -32,11 +32,11 @@ from app.paths import plotly_js, static_dir
 from app.schemas.plan import Plan
 from app.services import assess as assess_service
 from app.services import wind as wind_service
-from app.services.ballistic import MotorLookup
 from app.web import forms
-from app.web.deps import RunnerDep, SettingsDep, check_sample_cap
+from app.web.api.assess import zones_response, zones_text
+from app.web.deps import RunnerDep, SettingsDep, check_sample_cap, motor_lookup
 from app.web.errors import error_body, field_errors_from_pydantic
-from app.web.results import STATUS_WORDS, Results, build_results, zones_download
+from app.web.results import STATUS_WORDS, Results, build_results
 from app.web.runner import Busy, TimedOut
 from app.web.templating import render
 from app.web.vendor import maplibre_style, plotly_css
@@ -61,12 +61,6 @@ MAP_PAGE_CSP = "; ".join(
         "frame-ancestors 'none'",
     ]
 )
-
-
-def _motors(request: Request) -> MotorLookup | None:
-    """Uploaded motors come from the app's store, as for POST /api/v1/assess."""
-    store = getattr(request.app.state, "store", None)
-    return store.get_motor if store is not None else None
 
 
 def _wants_json(request: Request) -> bool:
@@ -218,7 +212,7 @@ async def _results(
     request: Request, plan: Plan, settings: SettingsDep, runner: RunnerDep
 ) -> Results:
     check_sample_cap(plan, settings)
-    return await runner.run(build_results, plan, _motors(request))
+    return await runner.run(build_results, plan, motor_lookup(request))
 
 
 async def _assess(
@@ -329,15 +323,10 @@ async def zones_file(
     try:
         plan = await _plan_from_hidden_field(request)
         check_sample_cap(plan, settings)
-        body, media_type = await runner.run(zones_download, plan, fmt, _motors(request))
+        text = await runner.run(zones_text, plan, fmt, motor_lookup(request))
     except PlanError as exc:
         return _error_page(request, 422, f"No zones file ({fmt})", exc.errors)
-    name = f"zones.{fmt}"
-    return Response(
-        body,
-        media_type=media_type,
-        headers={"Content-Disposition": f'attachment; filename="{name}"'},
-    )
+    return zones_response(text, fmt)
 
 
 @router.post("/assess/map", response_class=HTMLResponse, include_in_schema=False)

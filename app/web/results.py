@@ -223,14 +223,6 @@ def map_for(plan: Plan, answer: dict[str, Any]) -> plots.Figure:
     )
 
 
-def zones_download(plan: Plan, fmt_name: str, motors: MotorLookup | None = None) -> tuple[str, str]:
-    """The zones file of the plan, as the API's export gives it: (text, media type)."""
-    answer = assess_service.run(plan, motors=motors)
-    if fmt_name == "kml":
-        return assess_service.zones_kml(answer), "application/vnd.google-earth.kml+xml"
-    return json.dumps(assess_service.zones_geojson(answer)), "application/geo+json"
-
-
 # --- the tables of inputs (the data pack) -----------------------------------------------
 
 

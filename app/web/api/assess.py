@@ -15,7 +15,7 @@ from app.schemas.assess import AssessAnswer
 from app.schemas.plan import Plan
 from app.services import assess as service
 from app.services.ballistic import MotorLookup
-from app.web.deps import RunnerDep, SettingsDep, check_sample_cap
+from app.web.deps import RunnerDep, SettingsDep, check_sample_cap, motor_lookup
 
 router = APIRouter(prefix="/api/v1", tags=["assess"])
 
@@ -23,22 +23,28 @@ GEOJSON_MEDIA_TYPE = "application/geo+json"
 KML_MEDIA_TYPE = "application/vnd.google-earth.kml+xml"
 
 
-def _motors(request: Request) -> MotorLookup | None:
-    """Uploaded motors (``motor.motor_id``) come from the app's store, when it has one."""
-    store = getattr(request.app.state, "store", None)
-    return store.get_motor if store is not None else None
+MEDIA_TYPES = {"geojson": GEOJSON_MEDIA_TYPE, "kml": KML_MEDIA_TYPE}
 
 
-def _geojson_text(plan: Plan, motors: MotorLookup | None) -> str:
-    return json.dumps(service.zones_geojson(service.run(plan, motors=motors)))
+def zones_text(plan: Plan, fmt: str, motors: MotorLookup | None) -> str:
+    """The plan's zones as a GeoJSON (``fmt`` "geojson") or KML ("kml") file's text."""
+    answer = service.run(plan, motors=motors)
+    if fmt == "kml":
+        return service.zones_kml(answer)
+    return json.dumps(service.zones_geojson(answer))
 
 
-def _kml_text(plan: Plan, motors: MotorLookup | None) -> str:
-    return service.zones_kml(service.run(plan, motors=motors))
+def zones_response(text: str, fmt: str) -> Response:
+    """A zones file as a download, with its media type."""
+    headers = {"Content-Disposition": f'attachment; filename="zones.{fmt}"'}
+    return Response(text, media_type=MEDIA_TYPES[fmt], headers=headers)
 
 
-def _attachment(name: str) -> dict[str, str]:
-    return {"Content-Disposition": f'attachment; filename="{name}"'}
+async def _export(
+    plan: Plan, fmt: str, request: Request, settings: SettingsDep, runner: RunnerDep
+) -> Response:
+    check_sample_cap(plan, settings)
+    return zones_response(await runner.run(zones_text, plan, fmt, motor_lookup(request)), fmt)
 
 
 @router.post("/assess", response_model=AssessAnswer)
@@ -47,7 +53,7 @@ async def assess(
 ) -> AssessAnswer:
     """Drift, ballistic ranges, the four zones and the launch / no-launch decision."""
     check_sample_cap(plan, settings)
-    return await runner.run(service.run, plan, motors=_motors(request))
+    return await runner.run(service.run, plan, motors=motor_lookup(request))
 
 
 @router.post(
@@ -59,9 +65,7 @@ async def assess_zones_geojson(
     plan: Plan, request: Request, settings: SettingsDep, runner: RunnerDep
 ) -> Response:
     """The zones, launch site, mean landing point and landing scatter as GeoJSON."""
-    check_sample_cap(plan, settings)
-    text = await runner.run(_geojson_text, plan, _motors(request))
-    return Response(text, media_type=GEOJSON_MEDIA_TYPE, headers=_attachment("zones.geojson"))
+    return await _export(plan, "geojson", request, settings, runner)
 
 
 @router.post(
@@ -73,6 +77,4 @@ async def assess_zones_kml(
     plan: Plan, request: Request, settings: SettingsDep, runner: RunnerDep
 ) -> Response:
     """The zones as KML for Google Earth (the site needs lat and lon)."""
-    check_sample_cap(plan, settings)
-    text = await runner.run(_kml_text, plan, _motors(request))
-    return Response(text, media_type=KML_MEDIA_TYPE, headers=_attachment("zones.kml"))
+    return await _export(plan, "kml", request, settings, runner)

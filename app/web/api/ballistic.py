@@ -8,7 +8,7 @@ from fastapi import APIRouter, Request
 from app.schemas.ballistic import BallisticAnswer
 from app.schemas.plan import Plan
 from app.services import ballistic as ballistic_service
-from app.web.deps import RunnerDep
+from app.web.deps import RunnerDep, motor_lookup
 
 router = APIRouter(prefix="/api/v1", tags=["ballistic"])
 
@@ -17,6 +17,4 @@ router = APIRouter(prefix="/api/v1", tags=["ballistic"])
 async def post_ballistic(plan: Plan, request: Request, runner: RunnerDep) -> BallisticAnswer:
     """The plan's ballistic answer; ``motor.motor_id`` refers to a motor uploaded to
     POST /api/v1/motors. 422 names each bad field (and the .eng line for a bad motor)."""
-    store = getattr(request.app.state, "store", None)
-    lookup = store.get_motor if store is not None else None
-    return await runner.run(ballistic_service.run, plan, motors=lookup)
+    return await runner.run(ballistic_service.run, plan, motors=motor_lookup(request))
