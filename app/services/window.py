@@ -26,12 +26,11 @@ from app.schemas.window import SurfaceWind, WindowAnswer, WindowHour
 from app.services import assess as assess_service
 from app.services import forecast
 from app.services.ballistic import MotorLookup
+from app.services.convert import ALTITUDE_TO_M, SPEED_TO_MS
 
 SURFACE_WIND_LIMIT_MPH = 20.0
-MPH_MS = 0.44704
+MPH_MS = SPEED_TO_MS["mph"]
 SURFACE_LEVEL_MAX_M_AGL = 100.0
-ALTITUDE_TO_M = {"ft": 0.3048, "m": 1.0}
-SPEED_TO_MS = {"kt": 1852.0 / 3600.0, "mph": MPH_MS, "ms": 1.0, "kmh": 1.0 / 3.6}
 MAX_HOURS = 48
 FORECAST_TOP_MARGIN_M = 500.0
 

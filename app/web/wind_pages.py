@@ -36,7 +36,6 @@ from app.web.results import features_local
 
 router = APIRouter(tags=["pages"])
 
-MPH_MS = 0.44704
 STATUS_COLOURS = {"go": "#1a7f37", "judgement": "#b35900", "no_go": "#c62828"}
 STATUS_WORDS = {"go": "GO", "judgement": "RSO judgement", "no_go": "NO GO"}
 
