@@ -71,7 +71,9 @@ class BallisticAnswer(AnswerModel):
     expected_range_m: float
     max_range_m: float
     half_max_range_m: float
-    max_range_angle_deg: float | None = Field(description="where the range curve peaks")
+    max_range_angle_deg: float | None = Field(
+        description="where the range peaks (numeric: among every angle flown)"
+    )
     range_vs_angle: list[RangePoint]
     apogee_m_agl: float | None = None
     time_to_apogee_s: float | None = None

@@ -407,8 +407,17 @@ def _run_numeric(
     curve_angles = _curve_angles(plan)
     curve_idx = [_index(main, a) for a in curve_angles]
     curve_ranges = main.range_m[curve_idx]
-    peak = int(np.argmax(curve_ranges))
-    max_range = float(curve_ranges[peak])
+    # The largest range of every angle flown (the curve's, the flight's and vertical), so the
+    # red zone is never smaller than the blue one when the flight's angle is off the curve.
+    peak = int(np.argmax(main.range_m))
+    max_range = float(main.range_m[peak])
+    max_range_angle = float(main.angle_deg[peak])
+    if peak == main.angle_deg.size - 1 and max_range_angle < 90.0:
+        warnings.append(
+            f"the range still grows at the largest angle flown ({max_range_angle:g} deg): "
+            "max_range_m (the red zone) and half_max_range_m (amber) may be larger than given; "
+            "extend ballistic.angles_deg past the curve's peak"
+        )
     v_rail = float(main.rail_exit_speed_ms[i])
     label = LABEL_NUMERIC + (", with the plan's wind" if plan.wind is not None else ", still air")
     methods = {
@@ -425,7 +434,7 @@ def _run_numeric(
             "impact",
         )
     }
-    methods["max_range_m"] = "numeric: the largest range of the range-vs-angle curve"
+    methods["max_range_m"] = "numeric: the largest range of the angles flown (curve, flight's, 0)"
     methods["half_max_range_m"] = "half of max_range_m (numeric)"
 
     extra: list[float] = []
@@ -511,7 +520,7 @@ def _run_numeric(
         expected_range_m=float(main.range_m[i]),
         max_range_m=max_range,
         half_max_range_m=0.5 * max_range,
-        max_range_angle_deg=float(curve_angles[peak]),
+        max_range_angle_deg=max_range_angle,
         range_vs_angle=[
             RangePoint(angle_deg=a, range_m=float(r))
             for a, r in zip(curve_angles, curve_ranges, strict=True)

@@ -312,3 +312,24 @@ def test_inverse_answer_below_the_curves_first_angle(plan: dict[str, Any]) -> No
     plan["flight"]["launch_angle_deg"] = theta
     plan["site"].pop("distance_to_nearest_dwelling_m")
     assert service.run(Plan.model_validate(plan)).expected_range_m == pytest.approx(300, rel=1e-2)
+
+
+def test_red_zone_holds_a_launch_angle_off_a_short_curve(plan: dict[str, Any]) -> None:
+    # The curve stops at 10 deg but the flight leans 15 deg: the maximum range is the
+    # largest of every angle flown, never below the expected range, and the answer says the
+    # range was still growing at the last angle (the true maximum may be larger).
+    plan = numeric_plan(plan, launch_angle_deg=15.0)
+    plan["ballistic"] = {"angles_deg": [0.0, 5.0, 10.0]}
+    answer = service.run(Plan.model_validate(plan))
+    assert [p.angle_deg for p in answer.range_vs_angle] == [0.0, 5.0, 10.0]
+    assert answer.max_range_m == pytest.approx(answer.expected_range_m)
+    assert answer.max_range_m > max(p.range_m for p in answer.range_vs_angle)
+    assert answer.max_range_angle_deg == 15.0
+    assert answer.half_max_range_m == pytest.approx(0.5 * answer.max_range_m)
+    assert any("still grows at the largest angle flown (15 deg)" in w for w in answer.warnings)
+
+
+def test_no_growth_warning_when_the_curve_passes_its_peak(plan: dict[str, Any]) -> None:
+    answer = service.run(Plan.model_validate(numeric_plan(plan, launch_angle_deg=10.0)))
+    assert answer.max_range_angle_deg is not None and answer.max_range_angle_deg < 60.0
+    assert not any("still grows" in w for w in answer.warnings)
