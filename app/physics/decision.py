@@ -85,10 +85,18 @@ def landing_share(
     north_m: NDArray[np.float64] | None,
     distance_m: float = 0.0,
 ) -> float | None:
-    """Share of landing points in ``geometry`` or within ``distance_m`` of it (None: no drift)."""
+    """Share of landing points in ``geometry`` or within ``distance_m`` of it (None: no drift).
+
+    Without a distance the points are tested as coordinates (no point objects are built).
+    """
     if east_m is None or north_m is None:
         return None
-    return _share(geometry, shapely.points(east_m, north_m), distance_m)
+    if distance_m > 0:
+        return _share(geometry, shapely.points(east_m, north_m), distance_m)
+    if len(east_m) == 0:
+        return None
+    shapely.prepare(geometry)
+    return float(np.mean(shapely.intersects_xy(geometry, east_m, north_m)))
 
 
 def _share(

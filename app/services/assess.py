@@ -33,6 +33,7 @@ from app.physics.decision import (
     SiteFeature,
     decide,
     information_findings,
+    landing_share,
 )
 from app.physics.projection import SiteProjection
 from app.physics.zones import Zone, ZoneSet, build_zones
@@ -107,14 +108,6 @@ def _nearest_dwelling_m(
     return found if given is None else min(given, found)
 
 
-def _share_inside(
-    polygon: BaseGeometry, east: NDArray[np.float64] | None, north: NDArray[np.float64] | None
-) -> float | None:
-    if east is None or north is None or len(east) == 0 or polygon.is_empty:
-        return None if east is None else 0.0
-    return float(np.mean(shapely.intersects_xy(polygon, east, north)))
-
-
 def _zone_geometry(zone: Zone) -> BaseGeometry:
     """The zone's polygon; a zero-radius circle is the site point itself."""
     if zone.polygon.is_empty:
@@ -156,7 +149,7 @@ def _zone_out(
         radius_m=zone.radius_m,
         ellipse=ellipse,
         area_m2=float(zone.polygon.area),
-        fraction_of_landings_inside=_share_inside(zone.polygon, east, north),
+        fraction_of_landings_inside=landing_share(zone.polygon, east, north),
         geometry_local=geometry_json(geometry, "local_m"),
         geometry=lonlat,
     )
