@@ -16,6 +16,7 @@ from typing import Any
 
 from fastapi import APIRouter, Request
 from fastapi.responses import JSONResponse, Response
+from pydantic import ValidationError
 from starlette.concurrency import run_in_threadpool
 from starlette.datastructures import FormData, UploadFile
 
@@ -299,11 +300,16 @@ def _plan_from(form: FormData) -> Plan:
     except json.JSONDecodeError as exc:
         raise PlanError.single("plan", f"not JSON: {exc.msg} (line {exc.lineno})") from exc
     except ValueError as exc:
-        errors = getattr(exc, "errors", None)
-        if callable(errors):
-            found = field_errors_from_pydantic(errors())
-            raise PlanError([FieldError(f"plan.{e.field}", e.message) for e in found]) from exc
-        raise PlanError.single("plan", str(exc)) from exc
+        raise _errors_under("plan", exc) from exc
+
+
+def _errors_under(root: str, exc: ValueError) -> PlanError:
+    """A pydantic error of one form field, its fields named under ``root``; any other
+    ValueError (json's digit limit on a huge integer) on ``root`` itself."""
+    if not isinstance(exc, ValidationError):
+        return PlanError.single(root, str(exc))
+    found = field_errors_from_pydantic(exc.errors())
+    return PlanError([FieldError(f"{root}.{e.field}", e.message) for e in found])
 
 
 @router.post("/window", response_class=Response)
@@ -337,11 +343,7 @@ def _hours_from(text: str) -> list[tuple[datetime, Wind]]:
     try:
         parsed = ForecastAnswer.model_validate_json(text)
     except ValueError as exc:
-        errors = getattr(exc, "errors", None)
-        if callable(errors):
-            found = field_errors_from_pydantic(errors())
-            raise PlanError([FieldError(f"hours.{e.field}", e.message) for e in found]) from exc
-        raise PlanError.single("hours", str(exc)) from exc
+        raise _errors_under("hours", exc) from exc
     return [(h.time, h.wind) for h in parsed.hours]
 
 

@@ -3,10 +3,13 @@
 from __future__ import annotations
 
 import html
+import json
 import re
 from pathlib import Path
 
 from fastapi.testclient import TestClient
+
+from app.examples import example_plan
 
 FIXTURES = Path(__file__).resolve().parent.parent / "fixtures" / "wind"
 
@@ -96,3 +99,26 @@ def test_assess_a_saved_plan_with_the_parsed_wind(client: TestClient, plan: dict
     record = client.get(f"/api/v1/plans/{plan_id}/record").json()
     [assessment] = record["assessments"]
     assert assessment["wind_source"] == "F214 text, 6 levels, valid 09-15 UTC 2026-06-13"
+
+
+def test_window_page_names_the_bad_field_under_its_form_field(client: TestClient) -> None:
+    """A bad plan or hours is a 422 on the form field it came in: pydantic's fields under
+    ``plan.`` / ``hours.``, anything else on the form field itself."""
+    token = _csrf(client, "/window")
+    plan = {"site": {"elevation_m": "high"}}
+    form = {"csrf_token": token, "plan": json.dumps(plan), "source": "hours", "hours": "{}"}
+    accept = {"accept": "application/json"}
+
+    def errors(**changes: str) -> dict[str, str]:
+        page = client.post("/window", data={**form, **changes}, headers=accept)
+        assert page.status_code == 422, page.text
+        return {e["field"]: e["message"] for e in page.json()["errors"]}
+
+    assert "plan.site.elevation_m" in errors() and "plan.rocket" in errors()
+    assert errors(plan="[1,") == {"plan": "not JSON: Expecting value (line 1)"}
+    [(field, message)] = errors(plan="1" * 5000).items()  # json's integer digit limit
+    assert field == "plan" and "4300 digits" in message
+    good = json.dumps(example_plan())
+    assert errors(plan=good) == {"hours.hours": "required"}
+    bad_wind = json.dumps({"hours": [{"time": "2026-06-13T12:00:00Z", "wind": {"levels": []}}]})
+    assert list(errors(plan=good, hours=bad_wind)) == ["hours.hours.0.wind.levels"]
