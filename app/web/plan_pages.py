@@ -143,6 +143,13 @@ def _zones_table(answer: dict[str, Any]) -> list[dict[str, str]]:
     return rows
 
 
+def _has_coordinates(plan: dict[str, Any]) -> bool:
+    """Whether a saved plan's site has lat and lon: its assessments' KML (placed by longitude
+    and latitude) answers 422 without them, so the plan page offers the link only then."""
+    site = plan.get("site") or {}
+    return site.get("lat") is not None and site.get("lon") is not None
+
+
 def _findings(answer: dict[str, Any]) -> list[dict[str, Any]]:
     decision = answer.get("decision") or {}
     findings = decision.get("findings") or []
@@ -258,6 +265,7 @@ def _plan_page(
         "errors": errors or [],
         "form": form or {},
         "wind_formats": WIND_FORMATS,
+        "has_map": _has_coordinates(data["plan"]["plan"]),
     }
     return render_form_page(request, "plan.html", context, status)
 
@@ -372,5 +380,7 @@ def datapack_page(assessment_id: str, request: Request, store: StoreDep) -> Resp
         "zones": _zones_table(answer),
         "findings": _findings(answer),
         "warnings": (answer.get("drift") or {}).get("warnings") or [],
+        # The condition of zones_kml itself: the answer was placed by lon/lat.
+        "has_map": answer.get("frame") == "lonlat",
     }
     return render_form_page(request, "datapack.html", context)

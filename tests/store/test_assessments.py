@@ -156,3 +156,20 @@ def test_a_plan_with_an_uploaded_motor_reruns_after_import(
         new_id = club.post("/api/v1/plans/import", content=exported, headers=JSON).json()["id"]
         (row,) = _store(club).list_assessments(new_id)
         assert club.get(f"/api/v1/assessments/{row.id}/rerun").json()["identical"] is True
+
+
+def test_pages_offer_kml_only_for_a_site_with_coordinates(
+    app_client: TestClient, small_plan: dict[str, Any]
+) -> None:
+    """Without lat/lon the KML route answers 422, so no page links to it (GeoJSON stays)."""
+    for coordinates, kml_status in (({}, 422), ({"lat": 51.45, "lon": -2.58}, 200)):
+        small_plan["site"] = {**small_plan["site"], **coordinates}
+        plan_id, assessment = _assessed_plan(app_client, small_plan)
+        kml_link = f"/api/v1/assessments/{assessment['id']}/zones.kml"
+        assert app_client.get(kml_link).status_code == kml_status
+        pack = app_client.get(f"/assessments/{assessment['id']}/datapack").text
+        page = app_client.get(f"/plans/{plan_id}").text
+        for html in (pack, page):
+            assert f"/api/v1/assessments/{assessment['id']}/zones.geojson" in html
+            assert (kml_link in html) is (kml_status == 200), (coordinates, html)
+        assert ("KML needs the site's latitude and longitude" in pack) is (kml_status == 422)
