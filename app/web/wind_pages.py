@@ -31,7 +31,7 @@ from app.store import Store
 from app.web.api.wind import ForecastAnswer, forecast_transport
 from app.web.api.window import assess_hours
 from app.web.auth import check_page_write, render_form_page
-from app.web.deps import RunnerDep, SettingsDep, StoreDep, check_sample_cap
+from app.web.deps import RunnerDep, SettingsDep, StoreDep, check_sample_cap, motor_lookup
 from app.web.errors import field_errors_from_pydantic
 from app.web.results import features_local
 
@@ -313,9 +313,7 @@ def _errors_under(root: str, exc: ValueError) -> PlanError:
 
 
 @router.post("/window", response_class=Response)
-async def window_form(
-    request: Request, settings: SettingsDep, runner: RunnerDep, store: StoreDep
-) -> Response:
+async def window_form(request: Request, settings: SettingsDep, runner: RunnerDep) -> Response:
     form = await request.form()
     check_page_write(request, form, login=False)
     echo = {k: _text(form, k) for k in ("plan", "source", "date", "hours")}
@@ -327,7 +325,7 @@ async def window_form(
         else:
             hours = await _forecast_hours(request, plan, _date(form, "date"), settings)
         window_service.check_hours(hours)
-        results = await assess_hours(runner, plan, hours, store.get_motor)
+        results = await assess_hours(runner, plan, hours, motor_lookup(request))
         answer = window_service.combine(plan, results)
     except PlanError as exc:
         return _page(request, "wind_window.html", {"window": None}, echo, exc.errors)

@@ -6,7 +6,7 @@ import asyncio
 from datetime import datetime
 
 import httpx
-from fastapi import APIRouter
+from fastapi import APIRouter, Request
 from starlette.concurrency import run_in_threadpool
 
 from app.config import Settings
@@ -16,7 +16,7 @@ from app.schemas.window import WindowAnswer, WindowHour, WindowRequest
 from app.services import window as service
 from app.services.ballistic import MotorLookup
 from app.web.api.wind import UNREACHABLE, TransportDep
-from app.web.deps import RunnerDep, SettingsDep, StoreDep, check_sample_cap
+from app.web.deps import RunnerDep, SettingsDep, check_sample_cap, motor_lookup
 from app.web.runner import SimulationRunner
 
 router = APIRouter(prefix="/api/v1", tags=["window"])
@@ -25,9 +25,9 @@ router = APIRouter(prefix="/api/v1", tags=["window"])
 @router.post("/window", response_model=WindowAnswer, responses=UNREACHABLE)
 async def launch_window(
     body: WindowRequest,
+    request: Request,
     settings: SettingsDep,
     runner: RunnerDep,
-    store: StoreDep,
     transport: TransportDep,
 ) -> WindowAnswer:
     """The plan with ``hours`` ([{time, wind}], as /wind/forecast answers) or a ``date``
@@ -37,7 +37,7 @@ async def launch_window(
     check_sample_cap(plan, settings)
     hours = await window_hours(body, plan, settings, transport)
     service.check_hours(hours)
-    return service.combine(plan, await assess_hours(runner, plan, hours, store.get_motor))
+    return service.combine(plan, await assess_hours(runner, plan, hours, motor_lookup(request)))
 
 
 async def assess_hours(
@@ -48,7 +48,7 @@ async def assess_hours(
 ) -> list[WindowHour]:
     """One runner job per hour, as many at once as the runner has workers: each job stays
     inside the request timeout, and other users' runs interleave with a long window.
-    ``motors`` looks up an uploaded motor (``motor.motor_id``), the store's ``get_motor``."""
+    ``motors`` looks up an uploaded motor (``motor.motor_id``): ``deps.motor_lookup``."""
     slots = asyncio.Semaphore(max(1, runner.workers))
 
     async def one(when: datetime, wind: Wind) -> WindowHour:
