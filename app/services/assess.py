@@ -14,7 +14,7 @@ and the decision is ``no_go`` for lack of information.
 
 from __future__ import annotations
 
-from datetime import UTC, datetime
+from datetime import datetime
 from typing import Any
 
 import numpy as np
@@ -63,10 +63,8 @@ MEANINGS = {
 
 
 def _timestamp(value: datetime | None) -> float | None:
-    if value is None:
-        return None
-    # A time without a zone is taken as UTC (forecasts and F214s are in UTC).
-    return (value if value.tzinfo else value.replace(tzinfo=UTC)).timestamp()
+    # The plan's IsoDatetime has already made a time without a zone UTC.
+    return None if value is None else value.timestamp()
 
 
 def _information(plan: Plan) -> list[Finding]:

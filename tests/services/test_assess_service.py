@@ -201,6 +201,14 @@ def test_launch_time_outside_validity_is_no_go(plan: dict[str, Any]) -> None:
     assert "outside the wind forecast's validity" in answer.decision.findings[0].message
 
 
+def test_a_launch_time_without_a_zone_is_utc(plan: dict[str, Any]) -> None:
+    # Validity 06-18 UTC: 17:30 without a zone is inside it, 18:30 after its end.
+    inside = assess.run(_plan(plan, flight__launch_time="2026-06-13T17:30:00"))
+    assert not any("validity" in f.message for f in inside.decision.findings)
+    late = assess.run(_plan(plan, flight__launch_time="2026-06-13T18:30:00"))
+    assert "after its end" in late.decision.findings[0].message
+
+
 def test_apogee_above_the_data_without_extension_is_no_go(plan: dict[str, Any]) -> None:
     wind = json.loads(json.dumps(plan["wind"]))
     wind.update(extension={"enabled": False})
