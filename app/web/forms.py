@@ -772,6 +772,25 @@ def field_label(name: str) -> str:
     return _label_for(name)
 
 
+_LABEL_BY_PATH = {spec.path: spec.label for spec in FIELDS}
+_PLAN_PATH = re.compile(
+    r"\b(?:site|rocket|flight|motor|ballistic|atmosphere|simulation|zones|wind)"
+    r"(?:\.[a-z0-9_]+)+"
+)
+
+
+def in_form_words(message: str) -> str:
+    """A service's message with each plan path the form shows named by the form's label
+    (``give site.min_dimension_m`` -> ``give "Smallest site dimension"``), for the pages
+    only: the API's answer keeps the plan paths, its contract."""
+
+    def label(match: re.Match[str]) -> str:
+        found = _LABEL_BY_PATH.get(match.group(0))
+        return f'"{found}"' if found else match.group(0)
+
+    return _PLAN_PATH.sub(label, message)
+
+
 SPEED_LABELS = {"kt": "kt", "mph": "mph", "ms": "m/s", "kmh": "km/h"}
 
 

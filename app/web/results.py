@@ -21,6 +21,7 @@ from app import __version__, plots
 from app.schemas.plan import Plan
 from app.services import assess as assess_service
 from app.services.ballistic import MotorLookup
+from app.web import forms
 
 FT = 0.3048
 KT = 1852.0 / 3600.0
@@ -89,6 +90,7 @@ class Results:
             "warnings": self.warnings,
             "fmt": fmt,
             "zone_size": zone_size,
+            "form_words": forms.in_form_words,
         }
 
 

@@ -659,3 +659,23 @@ def test_tiny_sample_counts_still_give_a_page(client: TestClient, samples: str) 
     response = client.post("/assess", data=values)
     assert response.status_code == 200, response.text[:300]
     assert "Traceback" not in response.text and "internal error" not in response.text
+
+
+def test_safety_codes_and_warnings_name_the_form_fields_on_the_page(client: TestClient) -> None:
+    # The example gives no site size or dwelling distance, and with a surface wind but no rail
+    # exit velocity: the answer asks for them by plan path (the API's contract); the page
+    # asks by the form's labels.
+    values = example_form()
+    values["flight_surface_wind_kt"] = "10"
+    answer = client.post("/assess.json", data=values).json()
+    codes = [c["message"] for c in answer["ballistic"]["safety_codes"]]
+    asked = [m for m in codes + answer["warnings"] if "give site." in m or "give flight." in m]
+    assert any("give site.min_dimension_m" in m for m in asked)
+    assert any("give flight.rail_exit_velocity_ms" in m for m in asked)
+    page = html.unescape(client.post("/assess", data=values).text)
+    for message in asked:
+        assert message not in page
+        assert forms.in_form_words(message) in page
+    assert 'give "Smallest site dimension"' in page
+    assert 'give "Nearest dwelling"' in page
+    assert 'give "Rail exit velocity"' in page
