@@ -31,6 +31,7 @@ from app.services.convert import ALTITUDE_TO_M, SPEED_TO_MS
 SURFACE_WIND_LIMIT_MPH = 20.0
 MPH_MS = SPEED_TO_MS["mph"]
 SURFACE_LEVEL_MAX_M_AGL = 100.0
+PLAN_SURFACE_WIND_MAX_MS = 100.0  # the plan's bound on flight.surface_wind_ms
 MAX_HOURS = 48
 FORECAST_TOP_MARGIN_M = 500.0
 
@@ -87,7 +88,7 @@ def hour_plan(plan: Plan, when: datetime, wind: Wind, surface_ms: float | None) 
     """The plan as it would be flown at ``when`` with ``wind``."""
     flight: dict[str, Any] = {"launch_time": when}
     if surface_ms is not None:
-        flight["surface_wind_ms"] = min(surface_ms, 100.0)
+        flight["surface_wind_ms"] = min(surface_ms, PLAN_SURFACE_WIND_MAX_MS)
     data = plan.model_dump()
     data["wind"] = wind.model_dump()
     data["flight"].update(flight)
@@ -131,6 +132,12 @@ def assess_hour(
         ) from exc
     findings = list(answer.decision.findings)
     warnings = list(answer.warnings)
+    if surface.speed_ms is not None and surface.speed_ms > PLAN_SURFACE_WIND_MAX_MS:
+        warnings.append(
+            f"surface wind {surface.speed_ms:.1f} m/s is above the plan's bound of "
+            f"{PLAN_SURFACE_WIND_MAX_MS:g} m/s for flight.surface_wind_ms: the hour was "
+            f"assessed with {PLAN_SURFACE_WIND_MAX_MS:g} m/s (it is no go on the surface wind)"
+        )
     status = answer.decision.status
     if surface.within_limit is False:
         status = "no_go"

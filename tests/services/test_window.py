@@ -144,3 +144,15 @@ def test_bad_hours() -> None:
         window.forecast_hours(
             Plan.model_validate(example_plan()), date(2026, 6, 13), base_url=URL, timeout_s=1
         )
+
+
+def test_a_surface_wind_over_the_plans_bound_is_said() -> None:
+    """The plan holds flight.surface_wind_ms to 100 m/s: a faster profile surface level is
+    assessed at 100 m/s, and the hour says so (it was held without a word)."""
+    storm = _wind([(239.0, 200.0, 120.0), (5000.0, 260.0, 15.0)])
+    hour = window.assess_hour(_plan(), NOON, storm)
+    assert hour.surface_wind.speed_ms == 120.0 and hour.status == "no_go"
+    [said] = [w for w in hour.warnings if "above the plan's bound" in w]
+    assert "surface wind 120.0 m/s" in said and "assessed with 100 m/s" in said
+    calm = window.assess_hour(_plan(), NOON, _wind([(239.0, 200.0, 3.0), (5000.0, 260.0, 15.0)]))
+    assert not any("above the plan's bound" in w for w in calm.warnings)
