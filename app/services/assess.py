@@ -36,6 +36,7 @@ from app.physics.decision import (
     landing_share,
 )
 from app.physics.projection import SiteProjection
+from app.physics.wind import WindProfile
 from app.physics.zones import Zone, ZoneSet, build_zones
 from app.schemas.assess import (
     AssessAnswer,
@@ -50,7 +51,6 @@ from app.schemas.plan import Plan
 from app.services import ballistic as ballistic_service
 from app.services import drift as drift_service
 from app.services.ballistic import MotorLookup
-from app.services.convert import ALTITUDE_TO_M
 
 MEANINGS = {
     "green": "where the rocket lands if all goes to plan: the drift's probability ellipse "
@@ -67,19 +67,19 @@ def _timestamp(value: datetime | None) -> float | None:
     return None if value is None else value.timestamp()
 
 
-def _information(plan: Plan) -> list[Finding]:
+def _information(plan: Plan, profile: WindProfile | None) -> list[Finding]:
+    """The information rule; ``profile`` is the drift's wind in SI (None: no wind)."""
     wind = plan.wind
-    if wind is None:
+    if wind is None or profile is None:
         return information_findings(has_wind=False)
-    to_m = ALTITUDE_TO_M[wind.altitude_unit]
     return information_findings(
         has_wind=True,
         launch_time_s=_timestamp(plan.flight.launch_time),
         valid_from_s=_timestamp(wind.valid_from),
         valid_to_s=_timestamp(wind.valid_to),
         apogee_m_amsl=plan.site.elevation_m + plan.flight.apogee_m_agl,
-        wind_top_m_amsl=max(level.altitude for level in wind.levels) * to_m,
-        extension_enabled=wind.extension is None or wind.extension.enabled,
+        wind_top_m_amsl=profile.top_m_amsl,
+        extension_enabled=profile.extension.enabled,
     )
 
 
@@ -222,7 +222,7 @@ def run(plan: Plan, *, motors: MotorLookup | None = None) -> AssessAnswer:
         feature_distance_m=plan.zones.feature_distance_m,
         amber_edge_m=amber_radius * plan.zones.amber_edge_percent / 100.0,
         amber_edge_max_dwellings=plan.zones.amber_edge_max_dwellings,
-        information=_information(plan),
+        information=_information(plan, drift_run.profile if drift_run is not None else None),
     )
     zones_out = _zones_out(zones, projection, east, north, fraction_in_ellipse)
     warnings.extend(_antimeridian_warning(zones_out))

@@ -8,7 +8,8 @@ Entry points:
   (assess, zones) so they need not run it again: ``DriftRun.result`` is the
   :class:`~app.physics.drift.DriftResult` (``result.landing_east_m`` /
   ``result.landing_north_m``: every sample's landing point from the launch site, float64
-  arrays; ``result.path``: the deterministic mean path), ``DriftRun.scatter`` the
+  arrays; ``result.path``: the deterministic mean path), ``DriftRun.profile`` the plan's
+  :class:`~app.physics.wind.WindProfile` in SI, ``DriftRun.scatter`` the
   :class:`~app.physics.ellipses.Scatter` (mean and covariance; ``scatter.probability_ellipse
   (p)`` builds the green zone's ellipse for any p), ``DriftRun.ellipses`` the standard
   ellipses with their fractions inside, and ``DriftRun.answer`` the DriftAnswer.
@@ -87,6 +88,7 @@ class DriftRun:
     """One drift run: the raw physics and the answer built from it."""
 
     result: DriftResult
+    profile: WindProfile
     scatter: Scatter
     ellipses: list[tuple[Ellipse, float]]
     answer: DriftAnswer
@@ -130,7 +132,9 @@ def simulate(plan: Plan) -> DriftRun:
     scatter = Scatter.of(east, north)
     ellipses = standard_ellipses(east, north)
     answer = _answer(plan, result, profile, errors, scatter, ellipses)
-    return DriftRun(result=result, scatter=scatter, ellipses=ellipses, answer=answer)
+    return DriftRun(
+        result=result, profile=profile, scatter=scatter, ellipses=ellipses, answer=answer
+    )
 
 
 def run(plan: Plan) -> DriftAnswer:
