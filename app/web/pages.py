@@ -36,6 +36,7 @@ from app.web import forms
 from app.web.api.assess import zones_response, zones_text
 from app.web.deps import RunnerDep, SettingsDep, check_sample_cap, motor_lookup
 from app.web.errors import error_body, field_errors_from_pydantic
+from app.web.middleware import CONTENT_SECURITY_POLICY
 from app.web.results import STATUS_WORDS, Results, build_results
 from app.web.runner import Busy, TimedOut
 from app.web.templating import render
@@ -45,21 +46,12 @@ log = logging.getLogger("rso_planner")
 router = APIRouter(tags=["pages"])
 
 # The map view draws OpenStreetMap tiles: only that page may reach that one host, and only
-# after the RSO asked for it (every other page keeps the app's 'self'-only policy).
+# after the RSO asked for it. Its policy is the app's 'self'-only one (every other page keeps
+# that) with the tile host added to images and connections.
 TILE_HOST = "https://tile.openstreetmap.org"
 MAP_PAGE_CSP = "; ".join(
-    [
-        "default-src 'self'",
-        "script-src 'self'",
-        "style-src 'self'",
-        f"img-src 'self' data: blob: {TILE_HOST}",
-        f"connect-src 'self' {TILE_HOST}",
-        "worker-src 'self' blob:",
-        "object-src 'none'",
-        "base-uri 'none'",
-        "form-action 'self'",
-        "frame-ancestors 'none'",
-    ]
+    f"{directive} {TILE_HOST}" if directive.startswith(("img-src ", "connect-src ")) else directive
+    for directive in CONTENT_SECURITY_POLICY.split("; ")
 )
 
 

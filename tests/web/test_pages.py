@@ -16,6 +16,7 @@ from markupsafe import escape
 from app.examples import example_plan
 from app.schemas.plan import Plan
 from app.web import forms
+from app.web.middleware import CONTENT_SECURITY_POLICY
 
 
 def example_form() -> dict[str, str]:
@@ -384,6 +385,25 @@ def test_map_view_is_opt_in_and_alone_may_reach_the_tile_host(client: TestClient
     assert data["local"]["layout"]["yaxis"]["scaleanchor"] == "x"
     landing = next(t for t in data["map"]["data"] if t["meta"]["role"] == "landing")
     assert all(51.0 < lat < 52.0 for lat in landing["lat"])
+
+
+def test_map_policy_is_the_apps_own_plus_the_tile_host(client: TestClient) -> None:
+    values = example_form()
+    values.update({"site_lat": "51.45", "site_lon": "-2.58"})
+    plan_json = plan_json_of(client.post("/assess", data=values).text)
+    csp = client.post("/assess/map", data={"plan_json": plan_json}).headers[
+        "content-security-policy"
+    ]
+
+    def directives(policy: str) -> dict[str, str]:
+        return dict(part.strip().split(" ", 1) for part in policy.split(";") if part.strip())
+
+    tiles = "https://tile.openstreetmap.org"
+    expected = {
+        name: f"{sources} {tiles}" if name in ("img-src", "connect-src") else sources
+        for name, sources in directives(CONTENT_SECURITY_POLICY).items()
+    }
+    assert directives(csp) == expected
 
 
 def test_no_map_button_without_coordinates(client: TestClient) -> None:
