@@ -47,7 +47,7 @@ from app.schemas.assess import (
     ZoneOut,
     ZonesOut,
 )
-from app.schemas.plan import Plan
+from app.schemas.plan import Plan, Site
 from app.services import ballistic as ballistic_service
 from app.services import drift as drift_service
 from app.services.ballistic import MotorLookup
@@ -179,9 +179,7 @@ def run(plan: Plan, *, motors: MotorLookup | None = None) -> AssessAnswer:
     ``motors`` looks up an uploaded motor's .eng text by id (as for the ballistic service).
     """
     site = plan.site
-    projection = None
-    if site.lat is not None and site.lon is not None:
-        projection = SiteProjection(site.lat, site.lon)
+    projection = _projection(site)
     features = _features(plan, projection)
     warnings: list[str] = []
     nearest = _nearest_dwelling_m(plan, features, warnings)
@@ -297,8 +295,8 @@ def summary(answer: AssessAnswer) -> str:
     return "\n".join(lines)
 
 
-def _projection(answer: AssessAnswer) -> SiteProjection | None:
-    site = answer.site
+def _projection(site: Site | SiteOut) -> SiteProjection | None:
+    """The site's lon/lat projection; None when it has no coordinates."""
     if site.lat is None or site.lon is None:
         return None
     return SiteProjection(site.lat, site.lon)
@@ -337,7 +335,7 @@ def _zones(answer: AssessAnswer) -> list[ZoneOut]:
 
 
 def _points(answer: AssessAnswer, lonlat: bool) -> list[MapShape]:
-    projection = _projection(answer) if lonlat else None
+    projection = _projection(answer.site) if lonlat else None
 
     def place(east: float, north: float) -> Point:
         if projection is None:
@@ -375,7 +373,7 @@ def _landing_points(answer: AssessAnswer, lonlat: bool) -> NDArray[np.float64] |
     if answer.drift is None or not answer.drift.landing_points:
         return None
     points = np.asarray(answer.drift.landing_points, dtype=float)
-    projection = _projection(answer) if lonlat else None
+    projection = _projection(answer.site) if lonlat else None
     if projection is None:
         return points
     lon, lat = projection.to_lonlat(points[:, 0], points[:, 1])
