@@ -210,6 +210,7 @@ async def _results(
 async def _assess(
     request: Request, settings: SettingsDep, runner: RunnerDep, as_json: bool
 ) -> Response:
+    values: dict[str, str] | None = None
     try:
         plan, values = await _plan_from_request(request)
         results = await _results(request, plan, settings, runner)
@@ -220,6 +221,8 @@ async def _assess(
     except PlanError as exc:
         if as_json:
             return JSONResponse(error_body(exc.errors), 422)
+        if values is None:  # a hidden plan_json that is no plan: there is no form to mark
+            return _error_page(request, 422, "No plan to assess", exc.errors)
         state, _errors = forms.state_for_plan_error(values, exc)
         return _form_page(request, state, 422)
     except Busy:

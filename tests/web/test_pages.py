@@ -433,6 +433,21 @@ def test_plan_json_that_is_not_a_plan_is_refused(client: TestClient) -> None:
     assert {"rocket.dry_mass_kg", "flight"} <= {e["field"] for e in response.json()["errors"]}
 
 
+@pytest.mark.parametrize(
+    ("text", "fields"),
+    [("", {"plan_json"}), ("{bad", {"plan_json"}), ('{"rocket": {}}', {"flight"})],
+)
+def test_plan_json_that_is_not_a_plan_gives_an_error_page(
+    client: TestClient, text: str, fields: set[str]
+) -> None:
+    response = client.post("/assess", data={"plan_json": text})
+    assert response.status_code == 422
+    assert response.headers["content-type"].startswith("text/html")
+    assert "No plan to assess" in response.text
+    for name in fields:
+        assert f"<strong>{name}</strong>" in response.text
+
+
 def test_zone_downloads_are_the_api_files(client: TestClient) -> None:
     plan = example_plan()
     plan["site"].update({"lat": 51.45, "lon": -2.58})
