@@ -25,6 +25,7 @@ import shapely
 from numpy.typing import ArrayLike, NDArray
 from shapely.geometry.base import BaseGeometry
 
+from app.physics.errors import ModelInputError
 from app.physics.zones import Zone, ZoneName, ZoneSet
 
 KINDS = ("dwelling", "populated_area", "road", "parcel", "inaccessible")
@@ -386,7 +387,8 @@ def decide(
     landing_east_m, landing_north_m
         The drift samples' landing points (m from the site), for each finding's probability.
     feature_distance_m
-        A landing this near a feature counts as on it.
+        A landing this near a feature counts as on it (m, finite and >= 0, else
+        ModelInputError).
     amber_edge_m
         Dwellings in amber at least ``amber_radius - amber_edge_m`` from the site are "just
         at its edge": up to ``amber_edge_max_dwellings`` of them are RSO judgement, not
@@ -395,7 +397,7 @@ def decide(
         Findings of :func:`information_findings`, listed first.
     """
     if not math.isfinite(feature_distance_m) or feature_distance_m < 0:
-        feature_distance_m = 0.0
+        raise ModelInputError("feature_distance_m", "must be a finite distance >= 0")
     east = None if landing_east_m is None else np.asarray(landing_east_m, dtype=float)
     north = None if landing_north_m is None else np.asarray(landing_north_m, dtype=float)
     rules = _Rules(zones, east, north, feature_distance_m, amber_edge_m, amber_edge_max_dwellings)

@@ -22,6 +22,7 @@ from app.physics.decision import (
     information_findings,
     landing_share,
 )
+from app.physics.errors import ModelInputError
 from app.physics.zones import Ellipse, build_zones
 
 ZONES = build_zones(
@@ -203,6 +204,15 @@ def test_probability_counts_samples_within_the_feature_distance() -> None:
     assert landing_share(MultiPoint([(0, 0)]), None, None) is None
     field = Polygon([(5000, -1000), (7000, -1000), (7000, 1000), (5000, 1000)])
     assert landing_share(field, EAST, NORTH) == pytest.approx(np.mean(EAST > 5000))
+
+
+@pytest.mark.parametrize("distance", [-1.0, math.nan, math.inf])
+def test_a_bad_feature_distance_is_refused_not_replaced(distance: float) -> None:
+    with pytest.raises(ModelInputError) as err:
+        decide(
+            ZONES, [_f(9, "dwelling", Point(500, 300))], EAST, NORTH, feature_distance_m=distance
+        )
+    assert err.value.name == "feature_distance_m"
 
 
 def test_information_no_wind() -> None:
