@@ -182,6 +182,19 @@ def window_page_data(answer: WindowAnswer, plan: Plan) -> dict[str, Any]:
     return {
         "window": answer.model_dump(mode="json"),
         "figures": window_figures(answer, features_local(plan)),
+        "warnings": window_warnings(answer),
+    }
+
+
+def window_warnings(answer: WindowAnswer) -> dict[str, Any]:
+    """The hours' warnings for the page: those every hour has said once (``every_hour``),
+    the rest on their hour's row (``by_hour``, aligned with ``hours``). The answer itself
+    keeps each hour's full list, as a direct assess of that hour gives it."""
+    hours = answer.hours
+    every = [w for w in dict.fromkeys(hours[0].warnings) if all(w in h.warnings for h in hours)]
+    return {
+        "every_hour": every,
+        "by_hour": [[w for w in dict.fromkeys(h.warnings) if w not in every] for h in hours],
     }
 
 

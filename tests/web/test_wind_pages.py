@@ -122,3 +122,40 @@ def test_window_page_names_the_bad_field_under_its_form_field(client: TestClient
     assert errors(plan=good) == {"hours.hours": "required"}
     bad_wind = json.dumps({"hours": [{"time": "2026-06-13T12:00:00Z", "wind": {"levels": []}}]})
     assert list(errors(plan=good, hours=bad_wind)) == ["hours.hours.0.wind.levels"]
+
+
+def test_window_page_says_each_warning_once(client: TestClient) -> None:
+    """The window page shows the hours' warnings: one said by every hour once above the
+    table, one of a single hour on its row; the answer keeps every hour's full list."""
+    plan = example_plan()
+    wind = plan["wind"]
+    high = {**wind, "levels": [lv for lv in wind["levels"] if lv["altitude"] >= 2000]}
+    hours = [
+        {"time": "2026-06-13T10:00:00Z", "wind": wind},
+        {"time": "2026-06-13T11:00:00Z", "wind": high},  # no level near the ground
+    ]
+    form = {
+        "csrf_token": _csrf(client, "/window"),
+        "plan": json.dumps(plan),
+        "source": "hours",
+        "hours": json.dumps({"hours": hours}),
+    }
+    data = client.post("/window", data=form, headers={"accept": "application/json"}).json()
+    first, second = (h["warnings"] for h in data["window"]["hours"])
+    unknown = [w for w in second if w.startswith("surface wind unknown")]
+    assert len(unknown) == 1 and unknown[0] not in first
+    every = [w for w in first if w in second]
+    own = [[w for w in first if w not in every], [w for w in second if w not in every]]
+    assert every and data["warnings"] == {"every_hour": every, "by_hour": own}
+    assert unknown[0] in own[1]
+
+    page = client.post("/window", data=form)
+    assert page.status_code == 200, page.text
+    text = html.unescape(page.text)
+    listed = re.search(r'<ul id="window-warnings">(.*?)</ul>', text, re.S)
+    assert listed and re.findall(r"<li>(.*?)</li>", listed.group(1)) == every
+    for w in every:
+        assert text.count(w) == 1  # not repeated on each row
+    rows = re.findall(r'<tr class="status-\w+">(.*?)</tr>', text, re.S)
+    assert len(rows) == 2 and "surface wind unknown" not in rows[0]
+    assert f"warning: {unknown[0]}" in rows[1]
