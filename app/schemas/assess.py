@@ -12,17 +12,14 @@ from __future__ import annotations
 
 from typing import Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import Field
 
+from app.schemas import AnswerModel
 from app.schemas.ballistic import BallisticAnswer
 from app.schemas.drift import DriftAnswer
 
 ZoneName = Literal["green", "blue", "amber", "red"]
 Severity = Literal["no_go", "judgement", "warning", "info"]
-
-
-class AnswerModel(BaseModel):
-    model_config = ConfigDict(extra="forbid")
 
 
 class SiteOut(AnswerModel):

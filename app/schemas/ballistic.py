@@ -10,11 +10,8 @@ from typing import Literal
 
 from pydantic import BaseModel, ConfigDict, Field
 
+from app.schemas import AnswerModel
 from app.schemas.plan import Motor
-
-
-class AnswerModel(BaseModel):
-    model_config = ConfigDict(extra="forbid")
 
 
 class RangePoint(AnswerModel):

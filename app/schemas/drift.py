@@ -9,11 +9,9 @@ from __future__ import annotations
 
 from typing import Literal
 
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import Field
 
-
-class AnswerModel(BaseModel):
-    model_config = ConfigDict(extra="forbid")
+from app.schemas import AnswerModel
 
 
 class Point(AnswerModel):
