@@ -154,17 +154,8 @@ def _zone_out(
 
 
 def _decision_out(decision: Decision) -> DecisionOut:
-    findings = [
-        FindingOut(
-            rule=f.rule,
-            zone=f.zone,
-            feature=f.feature,
-            severity=f.severity,
-            probability=f.probability,
-            message=f.message,
-        )
-        for f in decision.findings
-    ]
+    # A Finding has FindingOut's fields under the same names.
+    findings = [FindingOut.model_validate(f, from_attributes=True) for f in decision.findings]
     return DecisionOut(
         status=decision.status,
         findings=findings,
