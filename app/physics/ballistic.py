@@ -29,7 +29,6 @@ from app.physics.errors import ModelInputError
 
 FloatArray = npt.NDArray[np.float64]
 
-G0_MS2 = 9.80665
 FT = 0.3048
 MPH = 0.44704
 MIN_CODE_DISTANCE_M = 1_500 * FT  # 457.2 m
