@@ -28,7 +28,7 @@ from app.schemas.window import WindowAnswer
 from app.services import wind as wind_service
 from app.services import window as window_service
 from app.store import Store
-from app.web.api.wind import ForecastAnswer, forecast_transport
+from app.web.api.wind import ForecastAnswer, forecast_transport, read_upload
 from app.web.api.window import assess_hours
 from app.web.auth import check_page_write, render_form_page
 from app.web.deps import RunnerDep, SettingsDep, StoreDep, check_sample_cap, motor_lookup
@@ -211,17 +211,12 @@ def _text(form: FormData, key: str) -> str:
     return value.strip() if isinstance(value, str) else ""
 
 
-async def _upload_text(form: FormData, key: str, max_bytes: int) -> str | None:
-    upload = form.get(key)
+async def _upload_text(form: FormData, max_bytes: int) -> str | None:
+    """The form's ``file``, read as /api/v1/wind/parse/upload reads it (None: no file)."""
+    upload = form.get("file")
     if not isinstance(upload, UploadFile) or not upload.filename:
         return None
-    data = await upload.read(max_bytes + 1)
-    if len(data) > max_bytes:
-        raise PlanError.single(key, f"larger than the limit of {max_bytes} bytes")
-    try:
-        return data.decode("utf-8-sig")
-    except UnicodeDecodeError:
-        return data.decode("latin-1")
+    return await read_upload(upload, max_bytes)
 
 
 def _date(form: FormData, key: str) -> Date | None:
@@ -278,7 +273,7 @@ async def wind_parse_form(request: Request, settings: SettingsDep, store: StoreD
     check_page_write(request, form, login=False)
     echo = {k: _text(form, k) for k in ("format", "text", "station", "date")}
     try:
-        uploaded = await _upload_text(form, "file", settings.max_upload_bytes)
+        uploaded = await _upload_text(form, settings.max_upload_bytes)
         text = uploaded if uploaded is not None else _text(form, "text")
         if uploaded is not None:
             echo["text"] = uploaded

@@ -159,3 +159,17 @@ def test_window_page_says_each_warning_once(client: TestClient) -> None:
     rows = re.findall(r'<tr class="status-\w+">(.*?)</tr>', text, re.S)
     assert len(rows) == 2 and "surface wind unknown" not in rows[0]
     assert f"warning: {unknown[0]}" in rows[1]
+
+
+def test_upload_is_read_as_the_api_reads_it(client: TestClient) -> None:
+    """The page's upload goes through the API's read_upload: a binary file is refused on
+    ``file`` (it was decoded as Latin-1 and failed as F214 text)."""
+    page = client.post(
+        "/wind",
+        data={"csrf_token": _csrf(client, "/wind"), "format": "f214"},
+        files={"file": ("upload.txt", b"\x89PNG\r\n\x1a\n\x00\x00\x00\rIHDR", "text/plain")},
+        headers={"accept": "application/json"},
+    )
+    assert page.status_code == 422, page.text
+    [error] = page.json()["errors"]
+    assert error["field"] == "file" and error["message"].startswith("not a text file")

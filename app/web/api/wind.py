@@ -9,6 +9,7 @@ from typing import Annotated, Any, Literal
 import httpx
 from fastapi import APIRouter, Depends, File, Form, Request, UploadFile
 from pydantic import Field
+from starlette.datastructures import UploadFile as AnyUpload
 
 from app.errors import PlanError
 from app.schemas.plan import StrictModel, Wind
@@ -114,8 +115,9 @@ async def parse_wind_upload(
     )
 
 
-async def read_upload(file: UploadFile, max_bytes: int) -> str:
-    """The upload as text; too big or not text is a 422 on ``file``."""
+async def read_upload(file: AnyUpload, max_bytes: int) -> str:
+    """The upload (a route's or a page form's) as text; too big or not text is a 422 on
+    ``file``."""
     data = await file.read(max_bytes + 1)
     if len(data) > max_bytes:
         raise PlanError.single(
