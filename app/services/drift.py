@@ -57,6 +57,7 @@ from app.schemas.drift import (
 from app.schemas.plan import Plan
 from app.services.convert import (
     FLIGHT_FIELDS,
+    FT,
     atmosphere_from_plan,
     descent_body_from_plan,
     flight_from_plan,
@@ -65,7 +66,6 @@ from app.services.convert import (
 )
 
 MODEL_VERSION = f"rso-drift/1 (app {__version__})"
-FT = 0.3048
 TOUCHDOWN_ENERGY_NOTE_J = 75.0
 WIND_NOTE_PREFIX = "wind data: "
 SIMULATION_FIELDS = {
