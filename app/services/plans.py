@@ -46,6 +46,7 @@ from app.store import (
     now_utc,
 )
 from app.web.errors import field_errors_from_pydantic
+from app.web.middleware import MAX_JSON_DEPTH, BadJson, check_json_data
 
 # The ballistic service's motor lookup: an uploaded motor's .eng text by id, or None.
 MotorLookup = Callable[[str], str | None]
@@ -278,22 +279,39 @@ def _no_constant(name: str) -> Any:
     raise ValueError(f"{name} is not a JSON number")
 
 
+def load_json(raw: str | bytes, field: str) -> Any:
+    """Read JSON that no body guard saw (an uploaded export, a page form's field) and refuse
+    what the guard refuses in an API body (app/web/middleware.py), as a PlanError: on
+    ``field`` for text that is not JSON or not UTF-8, NaN or Infinity, an integer past
+    Python's 4300 digits and nesting deep enough to run the parser out of stack; on the path
+    inside for an infinite number, an unpaired surrogate or nesting past MAX_JSON_DEPTH."""
+    try:
+        data = json.loads(raw, parse_constant=_no_constant)
+    except json.JSONDecodeError as exc:
+        raise PlanError.single(
+            field, f"not JSON: {exc.msg} at line {exc.lineno} column {exc.colno}"
+        ) from exc
+    except UnicodeDecodeError as exc:
+        raise PlanError.single(field, "not JSON: the text is not UTF-8") from exc
+    except RecursionError as exc:
+        message = f"the JSON is nested deeper than {MAX_JSON_DEPTH} levels"
+        raise PlanError.single(field, message) from exc
+    except ValueError as exc:  # NaN or Infinity (_no_constant), an integer past 4300 digits
+        raise PlanError.single(field, str(exc)) from exc
+    try:
+        check_json_data(data)
+    except BadJson as exc:
+        raise PlanError.single(field if exc.field == "body" else exc.field, str(exc)) from exc
+    return data
+
+
 def parse_export(raw: bytes) -> ImportedPlan:
     """Check an export document completely; raise PlanError saying what is wrong."""
     try:
-        data = json.loads(raw, parse_constant=_no_constant)
-    except ValueError as exc:
-        if not isinstance(exc, UnicodeDecodeError | json.JSONDecodeError):
-            raise PlanError.single("body", f"{exc}: damaged file?") from exc
-        where = (
-            f" at line {exc.lineno} column {exc.colno}"
-            if isinstance(exc, json.JSONDecodeError)
-            else ""
-        )
-        msg = exc.msg if isinstance(exc, json.JSONDecodeError) else "not UTF-8"
-        raise PlanError.single(
-            "body", f"not a JSON document ({msg}{where}): damaged file?"
-        ) from exc
+        data = load_json(raw, "body")
+    except PlanError as exc:
+        errors = [FieldError(e.field, f"{e.message}: damaged file?") for e in exc.errors]
+        raise PlanError(errors) from exc
     if not isinstance(data, dict):
         raise PlanError.single("body", "an export is a JSON object; this is not one")
     if data.get("format") != EXPORT_FORMAT:

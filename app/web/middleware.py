@@ -117,7 +117,7 @@ def _is_json(media_type: str) -> bool:
     )
 
 
-class _BadJson(ValueError):
+class BadJson(ValueError):
     """A JSON body the app will not read; the message says why, ``field`` where."""
 
     def __init__(self, message: str, field: str = "body") -> None:
@@ -126,7 +126,7 @@ class _BadJson(ValueError):
 
 
 def check_json(raw: bytes, max_depth: int = MAX_JSON_DEPTH) -> None:
-    """Raise :class:`_BadJson` unless ``raw`` is UTF-8 JSON the routes can safely read.
+    """Raise :class:`BadJson` unless ``raw`` is UTF-8 JSON the routes can safely read.
 
     Refused: broken or truncated JSON (with where), text that is not UTF-8, NaN and Infinity
     (not JSON, though Python reads them) and numbers beyond a float (named by their field),
@@ -141,18 +141,25 @@ def check_json(raw: bytes, max_depth: int = MAX_JSON_DEPTH) -> None:
     try:
         text = raw.decode("utf-8-sig")
     except UnicodeDecodeError as exc:
-        raise _BadJson(f"the body is not UTF-8 text (byte {exc.start})") from exc
+        raise BadJson(f"the body is not UTF-8 text (byte {exc.start})") from exc
     try:
         data = json.loads(text)
     except json.JSONDecodeError as exc:
-        raise _BadJson(
+        raise BadJson(
             f"not valid JSON: {exc.msg} at character {exc.pos} "
             f"(line {exc.lineno} column {exc.colno})"
         ) from exc
     except RecursionError as exc:
-        raise _BadJson(f"the JSON is nested deeper than {max_depth} levels") from exc
+        raise BadJson(f"the JSON is nested deeper than {max_depth} levels") from exc
     except ValueError as exc:  # int() past sys.get_int_max_str_digits()
-        raise _BadJson(f"a number in the JSON is too long ({exc})") from exc
+        raise BadJson(f"a number in the JSON is too long ({exc})") from exc
+    check_json_data(data, max_depth)
+
+
+def check_json_data(data: Any, max_depth: int = MAX_JSON_DEPTH) -> None:
+    """The checks of :func:`check_json` on JSON already parsed (by a route that reads text
+    no guard saw, such as a page form's field): :class:`BadJson` for NaN and infinite
+    numbers, unpaired surrogates and nesting deeper than ``max_depth``, named by path."""
     stack: list[tuple[Any, tuple[str, ...]]] = [(data, ())]
     while stack:
         node, path = stack.pop()
@@ -162,7 +169,7 @@ def check_json(raw: bytes, max_depth: int = MAX_JSON_DEPTH) -> None:
         if isinstance(node, float):
             if not math.isfinite(node):
                 what = "NaN is not a number" if math.isnan(node) else "infinite or out of range"
-                raise _BadJson(f"{what}: give a finite value", ".".join(path) or "body")
+                raise BadJson(f"{what}: give a finite value", ".".join(path) or "body")
             continue
         if isinstance(node, dict):
             for key in node:
@@ -173,7 +180,7 @@ def check_json(raw: bytes, max_depth: int = MAX_JSON_DEPTH) -> None:
         else:
             continue
         if len(path) >= max_depth:
-            raise _BadJson(f"the JSON is nested deeper than {max_depth} levels")
+            raise BadJson(f"the JSON is nested deeper than {max_depth} levels")
         stack.extend(children)
 
 
@@ -186,7 +193,7 @@ def _check_text(text: str, path: tuple[str, ...]) -> None:
     try:
         text.encode("utf-8")
     except UnicodeEncodeError as exc:
-        raise _BadJson(
+        raise BadJson(
             f"holds an unpaired UTF-16 surrogate ({text[exc.start]!r} at character "
             f"{exc.start}): not valid Unicode text",
             ".".join(path) or "body",
@@ -271,7 +278,7 @@ class BodyLimitMiddleware:
                     await run_in_threadpool(check_json, raw)  # keep the event loop free
                 else:
                     check_json(raw)
-            except _BadJson as exc:
+            except BadJson as exc:
                 await error_response(422, exc.field, str(exc))(scope, receive, send)
                 return
             app_receive = _replay(raw, receive)

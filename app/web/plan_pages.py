@@ -238,9 +238,7 @@ def _plan_from_form(form: FormData) -> Plan:
     if not text:
         raise PlanError.single("plan", "no plan was sent")
     try:
-        return Plan.model_validate(json.loads(text))
-    except json.JSONDecodeError as exc:
-        raise PlanError.single("plan", f"not JSON: {exc.msg}") from exc
+        return Plan.model_validate(service.load_json(text, "plan"))
     except ValidationError as exc:
         raise PlanError(field_errors_from_pydantic(exc.errors())) from exc
 
@@ -295,9 +293,7 @@ def _wind_from_form(form: FormData) -> Wind:
         wind: Wind = wind_service.parse(fmt, text, _text(form, "station") or None)
         return wind
     try:
-        return Wind.model_validate(json.loads(text))
-    except json.JSONDecodeError as exc:
-        raise PlanError.single("wind_text", f"not JSON: {exc.msg}") from exc
+        return Wind.model_validate(service.load_json(text, "wind_text"))
     except ValidationError as exc:
         errors = field_errors_from_pydantic(exc.errors())
         raise PlanError([FieldError(f"wind.{e.field}", e.message) for e in errors]) from exc

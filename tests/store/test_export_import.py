@@ -198,3 +198,58 @@ def test_nan_is_refused_by_the_import_itself() -> None:
         parse_export(b'{"format": NaN}')
     assert caught.value.errors[0].field == "body"
     assert "NaN" in caught.value.errors[0].message
+
+
+def _nested(depth: int) -> Any:
+    value: Any = 1
+    for _ in range(depth):
+        value = [value]
+    return value
+
+
+def _hostile_exports(doc: dict[str, Any]) -> list[tuple[str, bytes, str, str]]:
+    """Files the API's body guard refuses, which the page upload hands to the service as
+    they are: (label, bytes, field, words of the message)."""
+    deep_answer = json.loads(json.dumps(doc))
+    deep_answer["assessments"][0]["answer"]["extra"] = _nested(200)
+    infinite = json.loads(json.dumps(doc))
+    infinite["assessments"][0]["answer"]["extra"] = 1
+    infinite_raw = _rechecksum(infinite).replace(b'"extra": 1', b'"extra": 1e999')
+    return [
+        ("nested past the parser's stack", b"[" * 100_000 + b"]" * 100_000, "body", "nested"),
+        ("nested past the guard's depth", _rechecksum(deep_answer), "body", "nested"),
+        ("a 5000-digit integer", b'{"format": ' + b"7" * 5000 + b"}", "body", "digits"),
+        ("a number past a float", infinite_raw, "assessments.0.answer.extra", "infinite"),
+    ]
+
+
+def test_the_service_itself_refuses_what_the_body_guard_would(
+    app_client: TestClient, small_plan: dict[str, Any]
+) -> None:
+    """parse_export called directly (as the page upload calls it): a 422 PlanError naming
+    the field, never a RecursionError or ValueError (a 500)."""
+    from app.errors import PlanError
+    from app.services.plans import parse_export
+
+    doc = app_client.get(f"/api/v1/plans/{_plan_with_record(app_client, small_plan)}/export")
+    for label, raw, field, words in _hostile_exports(doc.json()):
+        with pytest.raises(PlanError) as caught:
+            parse_export(raw)
+        (error,) = caught.value.errors
+        assert error.field == field, (label, error)
+        assert words in error.message and "damaged file?" in error.message, (label, error)
+
+
+def test_the_page_upload_refuses_them_as_a_page_and_writes_nothing(
+    app_client: TestClient, small_plan: dict[str, Any]
+) -> None:
+    doc = app_client.get(f"/api/v1/plans/{_plan_with_record(app_client, small_plan)}/export")
+    page = app_client.get("/plans").text
+    csrf = page.split('name="csrf_token" value="', 1)[1].split('"', 1)[0]
+    before = _store(app_client).counts()
+    for label, raw, field, _words in _hostile_exports(doc.json()):
+        files = {"file": ("plan.json", raw, "application/json")}
+        r = app_client.post("/plans/import", data={"csrf_token": csrf}, files=files)
+        assert r.status_code == 422, (label, r.status_code)
+        assert f"<code>{field}</code>" in r.text, label
+        assert _store(app_client).counts() == before, label

@@ -136,3 +136,28 @@ def test_save_form_takes_the_results_page_field(
     bad = app_client.post("/plans", data={"csrf_token": csrf, "plan_json": "{"})
     assert bad.status_code == 422 and "not JSON" in bad.text
     assert _store(app_client).counts()["plans"] == 1
+
+
+@pytest.mark.parametrize(
+    ("label", "text", "words"),
+    [
+        ("nested past the parser's stack", "[" * 100_000 + "]" * 100_000, "nested deeper"),
+        ("nested past the guard's depth", "[" * 100 + "]" * 100, "nested deeper than 64"),
+        ("a 5000-digit integer", '{"levels": ' + "7" * 5000 + "}", "digits"),
+    ],
+)
+def test_pasted_json_no_guard_saw_is_a_422_naming_the_field(
+    app_client: TestClient, small_plan: dict[str, Any], label: str, text: str, words: str
+) -> None:
+    """The plan and wind text areas are form fields, which the JSON body guard does not
+    read: the page refuses such text itself (it was a 500) and writes nothing."""
+    plan_id = app_client.post("/api/v1/plans", json=small_plan).json()["id"]
+    csrf = _csrf(app_client, "/plans")
+    saved = app_client.post("/plans", data={"csrf_token": csrf, "plan": text})
+    wind = {"csrf_token": csrf, "wind_format": "json", "wind_text": text}
+    assessed = app_client.post(f"/plans/{plan_id}/assessments", data=wind)
+    for r, field in ((saved, "plan"), (assessed, "wind_text")):
+        assert r.status_code == 422, (label, field, r.status_code)
+        assert f"<code>{field}</code>" in r.text and words in r.text, (label, field)
+    assert _store(app_client).counts()["plans"] == 1
+    assert _store(app_client).list_assessments(plan_id) == []
