@@ -28,6 +28,7 @@ from app.physics.trajectory import (
     WindTable,
     simulate,
 )
+from app.physics.wind import WindProfile
 from app.schemas.ballistic import (
     BallisticAnswer,
     ImpactPoint,
@@ -37,7 +38,7 @@ from app.schemas.ballistic import (
     SafetyCode,
 )
 from app.schemas.plan import Plan
-from app.services.convert import atmosphere_from_plan, plan_error, wind_profile_from_plan
+from app.services.convert import FT, atmosphere_from_plan, plan_error, wind_profile_from_plan
 
 MotorLookup = Callable[[str], str | None]
 DEFAULT_ANGLES_DEG = tuple(float(a) for a in range(61))
@@ -135,18 +136,42 @@ def motor_figures(motor: EngMotor) -> MotorFigures:
     )
 
 
-def _wind_table(plan: Plan) -> WindTable | None:
+def _wind_table(profile: WindProfile, site_elevation_m: float) -> WindTable:
     """The plan's wind (MODEL.md section 4) on a 25 m grid plus its own levels."""
-    if plan.wind is None:
-        return None
-    profile = wind_profile_from_plan(plan)
     ext = profile.extension
     top = max(profile.top_m_amsl, ext.zero_altitude_m_amsl) + 1_000.0
-    bottom = min(profile.bottom_m_amsl, plan.site.elevation_m) - 100.0
+    bottom = min(profile.bottom_m_amsl, site_elevation_m) - 100.0
     levels = [lv.altitude_m_amsl for lv in profile.levels]
     grid = np.unique(np.concatenate((np.arange(bottom, top, WIND_TABLE_STEP_M), levels, [top])))
     at = profile.at(grid)
     return WindTable(grid, at.east_ms, at.north_ms)
+
+
+def _wind_data_warnings(
+    profile: WindProfile, site_elevation_m: float, highest_m_amsl: float
+) -> list[str]:
+    """Where the trajectories fly through winds the data do not give (MODEL.md section 4)."""
+    out = []
+    top, ext = profile.top_m_amsl, profile.extension
+    if highest_m_amsl > top:
+        how = (
+            f"the extension's (heading held, speed to a peak at "
+            f"{ext.peak_altitude_m_amsl / FT:,.0f} ft, zero at {ext.zero_altitude_m_amsl / FT:,.0f}"
+            " ft)"
+            if ext.enabled and top < ext.zero_altitude_m_amsl
+            else "the top level's, held"
+        )
+        out.append(
+            f"the trajectories reach {highest_m_amsl / FT:,.0f} ft AMSL, above the wind data "
+            f"top ({top / FT:,.0f} ft AMSL): the winds above it are {how}"
+        )
+    if profile.bottom_m_amsl > site_elevation_m:
+        out.append(
+            f"the lowest wind level is {profile.bottom_m_amsl / FT:,.0f} ft AMSL, above the "
+            f"ground at {site_elevation_m / FT:,.0f} ft AMSL: its wind is held below it (give "
+            "a surface level)"
+        )
+    return out
 
 
 @dataclass(frozen=True)
@@ -155,6 +180,7 @@ class _Numeric:
     thrust_to_weight: float
     motor: EngMotor
     fly: Callable[..., TrajectoryResult]
+    profile: WindProfile | None
 
 
 def _numeric_setup(plan: Plan, motors: MotorLookup | None, warnings: list[str]) -> _Numeric:
@@ -198,7 +224,8 @@ def _numeric_setup(plan: Plan, motors: MotorLookup | None, warnings: list[str]) 
         launch = Launch(flight.rail_length_m, flight.launch_azimuth_deg, plan.site.elevation_m)
     except ModelInputError as exc:
         raise plan_error(exc, PHYSICS_FIELDS) from exc
-    wind = _wind_table(plan)
+    profile = wind_profile_from_plan(plan) if plan.wind is not None else None
+    wind = _wind_table(profile, plan.site.elevation_m) if profile is not None else None
 
     def fly(angles: Sequence[float], **steps: float) -> TrajectoryResult:
         try:
@@ -216,7 +243,7 @@ def _numeric_setup(plan: Plan, motors: MotorLookup | None, warnings: list[str]) 
 
     # 0 deg always flies: the inverse answer needs the curve from vertical.
     angles = sorted(set(_curve_angles(plan)) | {flight.launch_angle_deg, 0.0})
-    return _Numeric(fly(angles), thrust_to_weight, motor, fly)
+    return _Numeric(fly(angles), thrust_to_weight, motor, fly, profile)
 
 
 def _index(result: TrajectoryResult, angle: float) -> int:
@@ -496,6 +523,9 @@ def _run_numeric(
             "burnout_velocity_ms is null"
         )
     max_altitude = max(f.apogee_m_agl, float(main.apogee_m_agl.max()))
+    if num.profile is not None:
+        highest = plan.site.elevation_m + float(main.apogee_m_agl.max())
+        warnings.extend(_wind_data_warnings(num.profile, plan.site.elevation_m, highest))
     apogee = float(main.apogee_m_agl[i])
     if abs(apogee - f.apogee_m_agl) > 0.2 * f.apogee_m_agl:
         warnings.append(

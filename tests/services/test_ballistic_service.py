@@ -167,6 +167,31 @@ def test_numeric_with_the_plans_wind(plan: dict[str, Any]) -> None:
     assert answer.impact is not None and answer.impact.east_m != 0.0
 
 
+def test_numeric_says_where_it_flies_outside_the_wind_data(plan: dict[str, Any]) -> None:
+    # MODEL.md 4: extended or held winds are said in the warnings, for the ascent too.
+    p = numeric_plan(plan)
+    p["site"]["elevation_m"] = 100.0
+    level = {"direction_deg": 270, "speed": 5.0}
+    p["wind"] = {
+        "altitude_unit": "m",
+        "speed_unit": "ms",
+        "levels": [level | {"altitude": 300}, level | {"altitude": 1000}],
+    }
+    answer = service.run(Plan.model_validate(p))
+    assert answer.apogee_m_agl is not None and answer.apogee_m_agl > 1000
+    above = [w for w in answer.warnings if "above the wind data top (3,281 ft AMSL)" in w]
+    assert len(above) == 1 and "the extension's" in above[0]
+    assert any(
+        "lowest wind level is 984 ft AMSL, above the ground at 328 ft" in w for w in answer.warnings
+    )
+    p["wind"]["extension"] = {"enabled": False}
+    held = service.run(Plan.model_validate(p))
+    assert any("wind data top" in w and "the top level's, held" in w for w in held.warnings)
+    p["wind"]["levels"] = [level | {"altitude": 100}, level | {"altitude": 20_000}]
+    covered = service.run(Plan.model_validate(p))
+    assert not any("wind data top" in w or "lowest wind level" in w for w in covered.warnings)
+
+
 def test_drag_curve_beyond_its_end_is_held_and_said(plan: dict[str, Any]) -> None:
     plan = numeric_plan(plan, rail_length_m=3.0)
     plan["rocket"]["dry_mass_kg"] = 1.5
