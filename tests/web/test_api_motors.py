@@ -99,6 +99,21 @@ def test_upload_of_a_broken_file(client: TestClient) -> None:
     ]
 
 
+def test_upload_of_a_file_with_a_bom_or_binary(client: TestClient) -> None:
+    """An .eng saved with a UTF-8 BOM (Windows Notepad) is read as the wind uploads are: it
+    was refused as 'line 1: a motor header needs 7 fields'; a binary file is not text."""
+    bom = b"\xef\xbb\xbf" + K450.encode()
+    r = client.post("/api/v1/motors", files={"file": ("k450.eng", bom, "text/plain")})
+    assert r.status_code == 201, r.text
+    [stored] = r.json()["motors"]
+    assert stored["motor"]["designation"] == "K450-TS"
+    assert client.get(f"/api/v1/motors/{stored['id']}").json()["eng"].startswith("K450-TS 54")
+    r = client.post("/api/v1/motors", files={"file": ("k.eng", b"K450\x00\x01", "text/plain")})
+    assert r.status_code == 422
+    [error] = r.json()["errors"]
+    assert error["field"] == "file" and error["message"].startswith("not a text file")
+
+
 def test_unknown_motor_is_404_and_unknown_motor_id_is_422(
     client: TestClient, plan: dict[str, Any]
 ) -> None:

@@ -1,6 +1,7 @@
 """Motors: parse a RASP .eng text, upload one for plans to refer to, read it back (API.md).
 
-An upload is read in chunks and refused past ``settings.max_upload_bytes``; the user's file
+An upload is read as the wind uploads are (``api.wind.read_upload``: UTF-8 with or without a
+BOM, else Latin-1) and refused past ``settings.max_upload_bytes``; the user's file
 name is never used as a path (the text goes into the database, one row per motor of the
 file, each under a new random id).
 """
@@ -22,11 +23,11 @@ from app.schemas.ballistic import (
 )
 from app.schemas.plan import Motor
 from app.services.ballistic import motor_figures
+from app.web.api.wind import read_upload
 from app.web.auth import ApiWrite
 from app.web.deps import SettingsDep, StoreDep
 
 router = APIRouter(prefix="/api/v1", tags=["motors"])
-CHUNK_BYTES = 64 * 1024
 
 
 def _parse(text: str, field: str) -> list[EngMotor]:
@@ -52,25 +53,11 @@ def parse_motors(body: MotorsParseRequest) -> MotorsParseAnswer:
     )
 
 
-async def _read_limited(file: UploadFile, limit: int) -> bytes:
-    data = bytearray()
-    while chunk := await file.read(CHUNK_BYTES):
-        data.extend(chunk)
-        if len(data) > limit:
-            raise PlanError.single("file", f"larger than this server's limit of {limit} bytes")
-    return bytes(data)
-
-
 @router.post("/motors", status_code=201, dependencies=[ApiWrite])
 async def upload_motors(file: UploadFile, settings: SettingsDep, store: StoreDep) -> StoredMotors:
     """Store each motor of an uploaded .eng file; a plan refers to one by ``motor_id``."""
-    raw = await _read_limited(file, settings.max_upload_bytes)
-    try:
-        text = raw.decode("utf-8")
-    except UnicodeDecodeError:
-        text = raw.decode("latin-1")  # old .eng files from Windows tools; any byte decodes
-    if "\x00" in text:
-        raise PlanError.single("file", "not a text file (it holds NUL bytes)")
+    # Latin-1 is the fallback for old .eng files from Windows tools
+    text = await read_upload(file, settings.max_upload_bytes, "a RASP .eng motor file")
     motors = _parse(text, "file")
     stored = []
     for m in motors:

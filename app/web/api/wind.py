@@ -115,9 +115,11 @@ async def parse_wind_upload(
     )
 
 
-async def read_upload(file: AnyUpload, max_bytes: int) -> str:
-    """The upload (a route's or a page form's) as text; too big or not text is a 422 on
-    ``file``."""
+async def read_upload(
+    file: AnyUpload, max_bytes: int, expected: str = "F214, FB, Wyoming or CSV text"
+) -> str:
+    """The upload (a route's or a page form's) as text: UTF-8 (a BOM dropped), else
+    Latin-1; too big or not text (NUL bytes) is a 422 on ``file``."""
     data = await file.read(max_bytes + 1)
     if len(data) > max_bytes:
         raise PlanError.single(
@@ -130,7 +132,7 @@ async def read_upload(file: AnyUpload, max_bytes: int) -> str:
             continue
         if "\x00" not in text:
             return text
-    raise PlanError.single("file", "not a text file (expected F214, FB, Wyoming or CSV text)")
+    raise PlanError.single("file", f"not a text file (expected {expected})")
 
 
 @router.post("/wind/forecast", response_model=ForecastAnswer, responses=UNREACHABLE)
