@@ -201,10 +201,10 @@ def _error_page(
 
 
 async def _results(
-    request: Request, plan: Plan, settings: SettingsDep, runner: RunnerDep
+    request: Request, plan: Plan, settings: SettingsDep, runner: RunnerDep, with_map: bool = False
 ) -> Results:
     check_sample_cap(plan, settings)
-    return await runner.run(build_results, plan, motor_lookup(request))
+    return await runner.run(build_results, plan, motor_lookup(request), with_map=with_map)
 
 
 async def _assess(
@@ -328,16 +328,14 @@ async def zones_file(
 async def map_page(request: Request, settings: SettingsDep, runner: RunnerDep) -> Response:
     try:
         plan = await _plan_from_hidden_field(request)
-        results = await _results(request, plan, settings, runner)
+        results = await _results(request, plan, settings, runner, with_map=True)
     except PlanError as exc:
         if _wants_json(request):
             raise
         return _error_page(request, 422, "No map", exc.errors)
     if _wants_json(request):
         return JSONResponse(results.answer)
-    context = results.context()
-    context["map_mode"] = True
-    response = render(request, "map.html", context, 200)
+    response = render(request, "map.html", results.context(), 200)
     response.headers["Content-Security-Policy"] = MAP_PAGE_CSP
     return response
 

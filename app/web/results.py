@@ -123,13 +123,20 @@ def zone_size(zone: dict[str, Any] | None) -> str:
 # --- building -------------------------------------------------------------------------
 
 
-def build_results(plan: Plan, motors: MotorLookup | None = None) -> Results:
-    """Run the plan through the assess service and build everything the page draws."""
+def build_results(
+    plan: Plan, motors: MotorLookup | None = None, *, with_map: bool = False
+) -> Results:
+    """Run the plan through the assess service and build everything the page draws.
+
+    The map figure (lon/lat of every landing point) is built only for the map view that
+    draws it (``with_map``), and only when the site has coordinates.
+    """
     answer = _as_json(assess_service.run(plan, motors=motors))
+    features = features_local(plan)
     results = Results(plan=plan, answer=answer)
-    results.figures = figures_for(plan, answer)
-    if plan.site.has_coordinates:
-        results.map_figure = map_for(plan, answer)
+    results.figures = figures_for(plan, answer, features)
+    if with_map and plan.site.has_coordinates:
+        results.map_figure = map_for(plan, answer, features)
     return results
 
 
@@ -137,11 +144,12 @@ def _offset(plan: Plan) -> tuple[float, float]:
     return plan.flight.apogee_offset_east_m, plan.flight.apogee_offset_north_m
 
 
-def figures_for(plan: Plan, answer: dict[str, Any]) -> dict[str, plots.Figure]:
+def figures_for(
+    plan: Plan, answer: dict[str, Any], features: list[dict[str, Any]]
+) -> dict[str, plots.Figure]:
+    """The page's figures; ``features`` are the plan's site features (:func:`features_local`)."""
     drift = dict(plots.drift_of(answer))
-    zones = plots.zones_figure(
-        answer, apogee_offset_m=_offset(plan), features_local=features_local(plan)
-    )
+    zones = plots.zones_figure(answer, apogee_offset_m=_offset(plan), features_local=features)
     figures: dict[str, plots.Figure] = {"zones": zones, "landing": plots.landing_close_up(zones)}
     wind = wind_figures(plan, drift)
     if wind is not None:
@@ -212,7 +220,7 @@ def features_local(plan: Plan) -> list[dict[str, Any]]:
     return [{"kind": f.kind, "name": f.name, "xy": _geometry_xy(f.geometry)} for f in parsed]
 
 
-def map_for(plan: Plan, answer: dict[str, Any]) -> plots.Figure:
+def map_for(plan: Plan, answer: dict[str, Any], features: list[dict[str, Any]]) -> plots.Figure:
     projection = _projection(plan)
     assert plan.site.lat is not None and plan.site.lon is not None
     return plots.map_figure(
@@ -221,7 +229,7 @@ def map_for(plan: Plan, answer: dict[str, Any]) -> plots.Figure:
         plan.site.lon,
         projection.to_lonlat,
         apogee_offset_m=_offset(plan),
-        features_local=features_local(plan),
+        features_local=features,
     )
 
 
