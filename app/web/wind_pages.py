@@ -29,7 +29,7 @@ from app.services import wind as wind_service
 from app.services import window as window_service
 from app.store import Store
 from app.web.api.wind import ForecastAnswer, forecast_transport, read_upload
-from app.web.api.window import assess_hours
+from app.web.api.window import assess_hours, forecast_hours
 from app.web.auth import check_page_write, render_form_page
 from app.web.deps import RunnerDep, SettingsDep, StoreDep, check_sample_cap, motor_lookup
 from app.web.errors import field_errors_from_pydantic
@@ -358,11 +358,4 @@ async def _forecast_hours(
 ) -> list[tuple[datetime, Wind]]:
     if day is None:
         raise PlanError.single("date", "give the day of the launch (YYYY-MM-DD, UTC)")
-    return await run_in_threadpool(
-        window_service.forecast_hours,
-        plan,
-        day,
-        base_url=settings.forecast_url,
-        timeout_s=settings.forecast_timeout_s,
-        transport=forecast_transport(request),
-    )
+    return await forecast_hours(plan, day, settings, forecast_transport(request))

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import asyncio
-from datetime import datetime
+from datetime import date, datetime
 
 import httpx
 from fastapi import APIRouter, Request
@@ -70,10 +70,17 @@ async def window_hours(
         raise PlanError.single(
             "hours", "give hours ([{time, wind}] as /api/v1/wind/forecast answers) or a date"
         )
+    return await forecast_hours(plan, body.date, settings, transport)
+
+
+async def forecast_hours(
+    plan: Plan, day: date, settings: Settings, transport: httpx.BaseTransport | None
+) -> list[tuple[datetime, Wind]]:
+    """The site's forecast of ``day`` from ``settings.forecast_url`` (off the event loop)."""
     return await run_in_threadpool(
         service.forecast_hours,
         plan,
-        body.date,
+        day,
         base_url=settings.forecast_url,
         timeout_s=settings.forecast_timeout_s,
         transport=transport,
