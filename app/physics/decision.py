@@ -148,8 +148,10 @@ class _Rules:
         self.amber_edge_m = amber_edge_m
         self.amber_edge_max_dwellings = amber_edge_max_dwellings
         self.findings: list[Finding] = []
-        # One array of shapely points for all the findings' shares.
+        # One array of shapely points for all the findings' shares, and one share per
+        # feature however many zones it meets.
         self.points = None if east_m is None or north_m is None else shapely.points(east_m, north_m)
+        self._shares: dict[int, float | None] = {}
 
     def add(
         self,
@@ -161,7 +163,11 @@ class _Rules:
     ) -> None:
         share = None
         if feature is not None:
-            share = _share(feature.geometry, self.points, self.feature_distance_m)
+            if id(feature) not in self._shares:
+                self._shares[id(feature)] = _share(
+                    feature.geometry, self.points, self.feature_distance_m
+                )
+            share = self._shares[id(feature)]
         name = feature.name if feature is not None else None
         # A point or a line with no distance around it can hold no landing: its share, 0,
         # is kept in the finding but not worth a sentence in the data pack.
