@@ -116,7 +116,6 @@ def _number(token: str, what: str, line: int) -> float:
 class _Draft:
     header: list[str]
     line: int
-    first_text_line: int
     times: list[float]
     thrusts: list[float]
     last_line: int
@@ -144,7 +143,7 @@ def _parse_header(tokens: list[str], line: int) -> _Draft:
             line,
             f"propellant_kg {propellant:g} is heavier than the whole motor (total_kg {total:g})",
         )
-    return _Draft(tokens, line, line, [], [], line)
+    return _Draft(tokens, line, [], [], line)
 
 
 def _add_point(draft: _Draft, tokens: list[str], line: int) -> None:
@@ -175,7 +174,7 @@ def _finish(draft: _Draft, lines: list[str]) -> EngMotor:
     if max(draft.thrusts) <= 0:
         raise EngError(draft.line, f"motor {draft.header[0]!r} has no thrust on its curve")
     h = draft.header
-    text = "\n".join(lines[draft.first_text_line - 1 : draft.last_line]) + "\n"
+    text = "\n".join(lines[draft.line - 1 : draft.last_line]) + "\n"
     return EngMotor(
         designation=h[0],
         diameter_mm=float(h[1]),
