@@ -212,34 +212,29 @@ def _numeric_setup(plan: Plan, motors: MotorLookup | None, warnings: list[str]) 
     if rocket.drag_curve is not None:
         mach = np.array([m for m, _ in rocket.drag_curve])
         cd = np.array([c for _, c in rocket.drag_curve])
-    try:
-        airframe = Airframe(
-            rocket.dry_mass_kg,
-            np.pi * rocket.body_diameter_m**2 / 4.0,
-            rocket.drag_coefficient,
-            mach,
-            cd,
-        )
-        thrust = ThrustCurve(np.array(motor.time_s), np.array(motor.thrust_n), motor.propellant_kg)
-        launch = Launch(flight.rail_length_m, flight.launch_azimuth_deg, plan.site.elevation_m)
-    except ModelInputError as exc:
-        raise plan_error(exc, PHYSICS_FIELDS) from exc
+    # A ModelInputError here or in fly() becomes a PlanError in run(), with PHYSICS_FIELDS.
+    airframe = Airframe(
+        rocket.dry_mass_kg,
+        np.pi * rocket.body_diameter_m**2 / 4.0,
+        rocket.drag_coefficient,
+        mach,
+        cd,
+    )
+    thrust = ThrustCurve(np.array(motor.time_s), np.array(motor.thrust_n), motor.propellant_kg)
+    launch = Launch(flight.rail_length_m, flight.launch_azimuth_deg, plan.site.elevation_m)
     profile = wind_profile_from_plan(plan) if plan.wind is not None else None
     wind = _wind_table(profile, plan.site.elevation_m) if profile is not None else None
 
     def fly(angles: Sequence[float], **steps: float) -> TrajectoryResult:
-        try:
-            return simulate(
-                angles,
-                airframe,
-                thrust=thrust,
-                launch=launch,
-                atmosphere=atmosphere,
-                wind=wind,
-                **steps,
-            )
-        except ModelInputError as exc:
-            raise plan_error(exc, PHYSICS_FIELDS) from exc
+        return simulate(
+            angles,
+            airframe,
+            thrust=thrust,
+            launch=launch,
+            atmosphere=atmosphere,
+            wind=wind,
+            **steps,
+        )
 
     # 0 deg always flies: the inverse answer needs the curve from vertical.
     angles = sorted(set(_curve_angles(plan)) | {flight.launch_angle_deg, 0.0})
