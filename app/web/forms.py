@@ -223,6 +223,8 @@ SIMULATION = (
         hint="default 0",
     ),
 )
+# The wind's speed units: plan value -> what the pages write.
+SPEED_LABELS = {"kt": "kt", "mph": "mph", "ms": "m/s", "kmh": "km/h"}
 WIND_CHOICES = (
     _f(
         "wind_altitude_unit",
@@ -236,7 +238,7 @@ WIND_CHOICES = (
         "wind.speed_unit",
         "Speed unit",
         kind="select",
-        options=(("kt", "kt"), ("mph", "mph"), ("ms", "m/s"), ("kmh", "km/h")),
+        options=tuple(SPEED_LABELS.items()),
     ),
     _f(
         "wind_direction",
@@ -703,7 +705,8 @@ def form_name_for(path: str, level_rows: list[int]) -> str | None:
     return None
 
 
-def _label_for(name: str) -> str:
+def field_label(name: str) -> str:
+    """The label a form field has on the page (its name in words when it has none)."""
     spec = _BY_NAME.get(name)
     if spec is not None:
         return spec.label
@@ -768,10 +771,6 @@ def state_for_plan_error(
     return state_with_errors(values, rows, exc.errors), exc.errors
 
 
-def field_label(name: str) -> str:
-    return _label_for(name)
-
-
 _LABEL_BY_PATH = {spec.path: spec.label for spec in FIELDS}
 _PLAN_PATH = re.compile(
     r"\b(?:site|rocket|flight|motor|ballistic|atmosphere|simulation|zones|wind)"
@@ -789,9 +788,6 @@ def in_form_words(message: str) -> str:
         return f'"{found}"' if found else match.group(0)
 
     return _PLAN_PATH.sub(label, message)
-
-
-SPEED_LABELS = {"kt": "kt", "mph": "mph", "ms": "m/s", "kmh": "km/h"}
 
 
 def with_wind(values: Mapping[str, str], wind: Mapping[str, Any]) -> FormState:

@@ -24,7 +24,6 @@ from app.services.ballistic import MotorLookup
 from app.web import forms
 
 FT = 0.3048
-KT = 1852.0 / 3600.0
 
 STATUS_WORDS = {
     "go": ("GO", "The rules allow this flight."),
@@ -293,16 +292,13 @@ def input_rows(plan: Plan) -> list[tuple[str, str]]:
     return rows
 
 
-SPEED_UNIT_WORDS = {"kt": "kt", "mph": "mph", "ms": "m/s", "kmh": "km/h"}
-
-
 def wind_rows(plan: Plan) -> dict[str, Any] | None:
     wind = plan.wind
     if wind is None:
         return None
     return {
         "altitude_unit": wind.altitude_unit,
-        "speed_unit": SPEED_UNIT_WORDS[wind.speed_unit],
+        "speed_unit": forms.SPEED_LABELS[wind.speed_unit],
         "direction": wind.direction,
         "source": wind.source,
         "levels": [
