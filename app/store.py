@@ -20,12 +20,14 @@ from __future__ import annotations
 import json
 import sqlite3
 import uuid
-from collections.abc import Iterator, Sequence
-from contextlib import contextmanager
+from collections.abc import Callable, Iterator, Sequence
+from contextlib import closing, contextmanager
 from dataclasses import dataclass
 from datetime import UTC, datetime
 from pathlib import Path
-from typing import Any
+from typing import Any, TypeVar
+
+T = TypeVar("T")
 
 BUSY_TIMEOUT_MS = 15_000
 
@@ -285,6 +287,10 @@ def _loads(text: str | None) -> Any:
     return None if text is None else json.loads(text)
 
 
+def _motor(row: sqlite3.Row) -> MotorRow:
+    return MotorRow(**dict(row))
+
+
 def _rocket(row: sqlite3.Row) -> RocketRow:
     return RocketRow(row["id"], row["name"], _loads(row["rocket_json"]), row["created_at"])
 
@@ -331,7 +337,7 @@ def _assessment(row: sqlite3.Row) -> AssessmentRow:
 
 
 def _decision(row: sqlite3.Row) -> DecisionRow:
-    return DecisionRow(**{k: row[k] for k in row.keys()})
+    return DecisionRow(**dict(row))
 
 
 class Store:
@@ -367,30 +373,23 @@ class Store:
 
     def close(self) -> None:
         """Fold the write-ahead log back into the file (connections are per operation)."""
-        conn = connect(self.path)
-        try:
+        with closing(connect(self.path)) as conn:
             conn.execute("PRAGMA wal_checkpoint(TRUNCATE)")
-        finally:
-            conn.close()
 
     # -- connections -------------------------------------------------------------------
 
     @contextmanager
     def reading(self) -> Iterator[sqlite3.Connection]:
         """A connection for reads; a multi-statement read sees one snapshot."""
-        conn = connect(self.path)
-        try:
+        with closing(connect(self.path)) as conn:
             conn.execute("BEGIN")
             yield conn
             conn.execute("COMMIT")
-        finally:
-            conn.close()
 
     @contextmanager
     def writing(self) -> Iterator[sqlite3.Connection]:
         """One write transaction: committed if the block ends, rolled back if it raises."""
-        conn = connect(self.path)
-        try:
+        with closing(connect(self.path)) as conn:
             # IMMEDIATE takes the write lock now, so two writers queue (busy timeout)
             # instead of one failing half-way with "database is locked".
             conn.execute("BEGIN IMMEDIATE")
@@ -400,36 +399,44 @@ class Store:
                 conn.execute("ROLLBACK")
                 raise
             conn.execute("COMMIT")
-        finally:
-            conn.close()
+
+    def _one(self, sql: str, params: Sequence[Any], make: Callable[[sqlite3.Row], T]) -> T | None:
+        """The one row a read finds, made into ``make(row)``; None when it finds none."""
+        with self.reading() as conn:
+            row = conn.execute(sql, params).fetchone()
+        return None if row is None else make(row)
+
+    def _all(self, sql: str, params: Sequence[Any], make: Callable[[sqlite3.Row], T]) -> list[T]:
+        """Every row a read finds, each made into ``make(row)``."""
+        with self.reading() as conn:
+            rows = conn.execute(sql, params).fetchall()
+        return [make(r) for r in rows]
 
     # -- motors ------------------------------------------------------------------------
 
     def add_motor(self, designation: str, eng_text: str) -> str:
         """Save an uploaded motor (its RASP .eng text); return its id."""
-        motor_id = new_id()
+        row = MotorRow(new_id(), designation, eng_text, now_utc())
         with self.writing() as conn:
-            conn.execute(
-                "INSERT INTO motors (id, designation, eng, created_at) VALUES (?, ?, ?, ?)",
-                (motor_id, designation, eng_text, now_utc()),
-            )
-        return motor_id
+            self._insert_motor(conn, row)
+        return row.id
+
+    @staticmethod
+    def _insert_motor(conn: sqlite3.Connection, row: MotorRow) -> None:
+        conn.execute(
+            "INSERT INTO motors (id, designation, eng, created_at) VALUES (?, ?, ?, ?)",
+            (row.id, row.designation, row.eng, row.created_at),
+        )
 
     def get_motor(self, motor_id: str) -> str | None:
         """The .eng text of a saved motor, or None when the id names nothing."""
-        with self.reading() as conn:
-            row = conn.execute("SELECT eng FROM motors WHERE id = ?", (motor_id,)).fetchone()
-        return None if row is None else str(row["eng"])
+        return self._one("SELECT eng FROM motors WHERE id = ?", (motor_id,), lambda r: str(r[0]))
 
     def get_motor_row(self, motor_id: str) -> MotorRow | None:
-        with self.reading() as conn:
-            row = conn.execute("SELECT * FROM motors WHERE id = ?", (motor_id,)).fetchone()
-        return None if row is None else MotorRow(**dict(row))
+        return self._one("SELECT * FROM motors WHERE id = ?", (motor_id,), _motor)
 
     def list_motors(self) -> Sequence[MotorRow]:
-        with self.reading() as conn:
-            rows = conn.execute("SELECT * FROM motors ORDER BY created_at, rowid").fetchall()
-        return [MotorRow(**dict(r)) for r in rows]
+        return self._all("SELECT * FROM motors ORDER BY created_at, rowid", (), _motor)
 
     # -- rockets and sites -------------------------------------------------------------
 
@@ -443,14 +450,10 @@ class Store:
         return row
 
     def get_rocket(self, rocket_id: str) -> RocketRow | None:
-        with self.reading() as conn:
-            row = conn.execute("SELECT * FROM rockets WHERE id = ?", (rocket_id,)).fetchone()
-        return None if row is None else _rocket(row)
+        return self._one("SELECT * FROM rockets WHERE id = ?", (rocket_id,), _rocket)
 
     def list_rockets(self) -> list[RocketRow]:
-        with self.reading() as conn:
-            rows = conn.execute("SELECT * FROM rockets ORDER BY created_at, rowid").fetchall()
-        return [_rocket(r) for r in rows]
+        return self._all("SELECT * FROM rockets ORDER BY created_at, rowid", (), _rocket)
 
     def add_site(self, name: str, site: dict[str, Any], features: dict[str, Any] | None) -> SiteRow:
         row = SiteRow(new_id(), name, site, features, now_utc())
@@ -469,14 +472,10 @@ class Store:
         return row
 
     def get_site(self, site_id: str) -> SiteRow | None:
-        with self.reading() as conn:
-            row = conn.execute("SELECT * FROM sites WHERE id = ?", (site_id,)).fetchone()
-        return None if row is None else _site(row)
+        return self._one("SELECT * FROM sites WHERE id = ?", (site_id,), _site)
 
     def list_sites(self) -> list[SiteRow]:
-        with self.reading() as conn:
-            rows = conn.execute("SELECT * FROM sites ORDER BY created_at, rowid").fetchall()
-        return [_site(r) for r in rows]
+        return self._all("SELECT * FROM sites ORDER BY created_at, rowid", (), _site)
 
     # -- plans (stage 1) ---------------------------------------------------------------
 
@@ -495,16 +494,10 @@ class Store:
     )
 
     def get_plan(self, plan_id: str) -> PlanRow | None:
-        with self.reading() as conn:
-            row = conn.execute(self._PLAN_WITH_COUNT + " WHERE p.id = ?", (plan_id,)).fetchone()
-        return None if row is None else _plan(row)
+        return self._one(self._PLAN_WITH_COUNT + " WHERE p.id = ?", (plan_id,), _plan)
 
     def list_plans(self) -> list[PlanRow]:
-        with self.reading() as conn:
-            rows = conn.execute(
-                self._PLAN_WITH_COUNT + " ORDER BY p.created_at, p.rowid"
-            ).fetchall()
-        return [_plan(r) for r in rows]
+        return self._all(self._PLAN_WITH_COUNT + " ORDER BY p.created_at, p.rowid", (), _plan)
 
     # -- assessments (stage 2) ---------------------------------------------------------
 
@@ -555,28 +548,22 @@ class Store:
         )
 
     def get_assessment(self, assessment_id: str) -> AssessmentRow | None:
-        with self.reading() as conn:
-            row = conn.execute(
-                "SELECT * FROM assessments WHERE id = ?", (assessment_id,)
-            ).fetchone()
-        return None if row is None else _assessment(row)
+        return self._one("SELECT * FROM assessments WHERE id = ?", (assessment_id,), _assessment)
 
     def list_assessments(self, plan_id: str) -> list[AssessmentRow]:
-        with self.reading() as conn:
-            rows = conn.execute(
-                "SELECT * FROM assessments WHERE plan_id = ? ORDER BY created_at, rowid",
-                (plan_id,),
-            ).fetchall()
-        return [_assessment(r) for r in rows]
+        return self._all(
+            "SELECT * FROM assessments WHERE plan_id = ? ORDER BY created_at, rowid",
+            (plan_id,),
+            _assessment,
+        )
 
     def latest_assessment(self, plan_id: str) -> AssessmentRow | None:
-        with self.reading() as conn:
-            row = conn.execute(
-                "SELECT * FROM assessments WHERE plan_id = ?"
-                " ORDER BY created_at DESC, rowid DESC LIMIT 1",
-                (plan_id,),
-            ).fetchone()
-        return None if row is None else _assessment(row)
+        return self._one(
+            "SELECT * FROM assessments WHERE plan_id = ?"
+            " ORDER BY created_at DESC, rowid DESC LIMIT 1",
+            (plan_id,),
+            _assessment,
+        )
 
     # -- decisions (append-only) -------------------------------------------------------
 
@@ -639,19 +626,16 @@ class Store:
         )
 
     def get_decision(self, decision_id: str) -> DecisionRow | None:
-        with self.reading() as conn:
-            row = conn.execute("SELECT * FROM decisions WHERE id = ?", (decision_id,)).fetchone()
-        return None if row is None else _decision(row)
+        return self._one("SELECT * FROM decisions WHERE id = ?", (decision_id,), _decision)
 
     def list_decisions(self, plan_id: str) -> list[DecisionRow]:
         """The plan's decisions, oldest first."""
-        with self.reading() as conn:
-            rows = conn.execute(
-                "SELECT d.* FROM decisions d JOIN assessments a ON a.id = d.assessment_id"
-                " WHERE a.plan_id = ? ORDER BY d.recorded_at, d.rowid",
-                (plan_id,),
-            ).fetchall()
-        return [_decision(r) for r in rows]
+        return self._all(
+            "SELECT d.* FROM decisions d JOIN assessments a ON a.id = d.assessment_id"
+            " WHERE a.plan_id = ? ORDER BY d.recorded_at, d.rowid",
+            (plan_id,),
+            _decision,
+        )
 
     # -- import ------------------------------------------------------------------------
 
@@ -669,10 +653,7 @@ class Store:
                     "SELECT eng FROM motors WHERE id = ?", (motor.id,)
                 ).fetchone()
                 if existing is None:
-                    conn.execute(
-                        "INSERT INTO motors (id, designation, eng, created_at) VALUES (?, ?, ?, ?)",
-                        (motor.id, motor.designation, motor.eng, motor.created_at),
-                    )
+                    self._insert_motor(conn, motor)
                 elif existing["eng"] != motor.eng:
                     raise Conflict(f"motor {motor.id} exists here with a different .eng text")
             conn.execute(
