@@ -8,14 +8,12 @@ it.
 
 from __future__ import annotations
 
-import json
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 import shapely
 from numpy.typing import NDArray
-from pydantic import BaseModel
 
 from app import __version__, plots
 from app.schemas.plan import Plan
@@ -30,13 +28,6 @@ STATUS_WORDS = {
     "no_go": ("NO GO", "Do not launch: a rule forbids this flight."),
     "judgement": ("RSO JUDGEMENT", "The rules leave this flight to the RSO's judgement."),
 }
-
-
-def _as_json(answer: Any) -> dict[str, Any]:
-    if isinstance(answer, BaseModel):
-        data: dict[str, Any] = answer.model_dump(mode="json")
-        return data
-    return json.loads(json.dumps(answer))
 
 
 @dataclass
@@ -130,7 +121,7 @@ def build_results(
     The map figure (lon/lat of every landing point) is built only for the map view that
     draws it (``with_map``), and only when the site has coordinates.
     """
-    answer = _as_json(assess_service.run(plan, motors=motors))
+    answer: dict[str, Any] = assess_service.run(plan, motors=motors).model_dump(mode="json")
     features = features_local(plan)
     results = Results(plan=plan, answer=answer)
     results.figures = figures_for(plan, answer, features)
