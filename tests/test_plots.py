@@ -118,3 +118,23 @@ def test_range_figure_draws_the_dwelling_distance() -> None:
     flight = next(t for t in fig["data"] if t["name"].startswith("this flight"))
     assert flight["y"] == [1.5]
     assert fig["layout"]["shapes"][0]["x0"] == 13.3
+
+
+def test_descent_figures_draw_the_profile_in_field_units() -> None:
+    profile = [
+        {"altitude_m_amsl": 3048.0, "time_s": 0.0, "speed_ms": 30.48},
+        {"altitude_m_amsl": 304.8, "time_s": 90.0, "speed_ms": 6.096},
+    ]
+    figures = plots.descent_figures({"descent": {"profile": profile}})
+    assert figures is not None
+    time_fig, speed_fig = figures
+    for fig in figures:
+        (trace,) = fig["data"]
+        assert trace["y"] == [10_000.0, 1_000.0]  # ft AMSL
+        assert fig["layout"]["yaxis"]["title"]["text"] == "altitude (ft AMSL)"
+    assert time_fig["data"][0]["x"] == [0.0, 90.0]
+    assert speed_fig["data"][0]["x"] == [100.0, 20.0]  # ft/s
+    assert "s at" in time_fig["data"][0]["hovertemplate"]
+    assert "ft/s at" in speed_fig["data"][0]["hovertemplate"]
+    assert plots.descent_figures({"descent": {"profile": []}}) is None
+    assert plots.descent_figures({}) is None
