@@ -14,6 +14,7 @@ import hashlib
 import importlib
 import json
 from collections.abc import Callable
+from dataclasses import asdict
 from datetime import UTC, datetime
 from typing import Any
 
@@ -91,37 +92,19 @@ def plan_out(row: PlanRow) -> PlanOut:
     return PlanOut(**plan_summary(row).model_dump(), plan=row.plan)
 
 
+# The out-models name their fields as the rows do: each reads its own from the row.
+
+
 def assessment_summary(row: AssessmentRow) -> AssessmentSummary:
-    return AssessmentSummary(
-        id=row.id,
-        plan_id=row.plan_id,
-        created_at=row.created_at,
-        launch_time=row.launch_time,
-        wind_source=row.wind_source,
-        valid_from=row.valid_from,
-        valid_to=row.valid_to,
-        seed=row.seed,
-        model_version=row.model_version,
-        model_status=row.model_status,
-    )
+    return AssessmentSummary.model_validate(row, from_attributes=True)
 
 
 def assessment_out(row: AssessmentRow) -> AssessmentOut:
-    return AssessmentOut(**assessment_summary(row).model_dump(), wind=row.wind, answer=row.answer)
+    return AssessmentOut.model_validate(row, from_attributes=True)
 
 
 def decision_out(row: DecisionRow, superseded_by: str | None = None) -> DecisionOut:
-    return DecisionOut(
-        id=row.id,
-        assessment_id=row.assessment_id,
-        status=row.status,  # type: ignore[arg-type]
-        name=row.name,
-        role=row.role,
-        note=row.note,
-        supersedes=row.supersedes,
-        recorded_at=row.recorded_at,
-        superseded_by=superseded_by,
-    )
+    return DecisionOut.model_validate({**asdict(row), "superseded_by": superseded_by})
 
 
 def require_plan(store: Store, plan_id: str) -> PlanRow:
@@ -252,23 +235,10 @@ def export_plan(store: Store, plan_id: str) -> dict[str, Any]:
             }
             for a in assessments
         ],
-        "decisions": [
-            {
-                "id": d.id,
-                "assessment_id": d.assessment_id,
-                "status": d.status,
-                "name": d.name,
-                "role": d.role,
-                "note": d.note,
-                "supersedes": d.supersedes,
-                "recorded_at": d.recorded_at,
-            }
-            for d in store.list_decisions(plan_id)
-        ],
-        "motors": [
-            {"id": m.id, "designation": m.designation, "eng": m.eng, "created_at": m.created_at}
-            for m in motors
-        ],
+        # The rows as they are (parse_export makes them back with DecisionRow(**d) and
+        # MotorRow(**m)).
+        "decisions": [asdict(d) for d in store.list_decisions(plan_id)],
+        "motors": [asdict(m) for m in motors],
     }
     body["checksum"] = _checksum(body)
     return body
