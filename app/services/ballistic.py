@@ -280,11 +280,16 @@ def _paper_ranges(plan: Plan, angles_deg: float | list[float], use_vt: bool) -> 
     return bal.paper_range_from_apogee_m(angles_deg, f.apogee_m_agl)
 
 
+def _launch_angle_given(plan: Plan) -> bool:
+    """Whether the plan says its launch angle (else the schema's default, vertical, is used)."""
+    return "launch_angle_deg" in plan.flight.model_fields_set
+
+
 def _safety_codes(
     plan: Plan, max_altitude_m: float, nearest_dwelling_m: float | None
 ) -> list[SafetyCode]:
     f = plan.flight
-    given_angle = f.launch_angle_deg if "launch_angle_deg" in f.model_fields_set else None
+    given_angle = f.launch_angle_deg if _launch_angle_given(plan) else None
     checks = [
         bal.nar_site_size(f.apogee_m_agl, plan.site.min_dimension_m),
         bal.faa_101_25g(max_altitude_m, nearest_dwelling_m),
@@ -317,6 +322,12 @@ def run(
     motor's .eng text by id (the web passes the store's ``get_motor``).
     """
     warnings: list[str] = []
+    if not _launch_angle_given(plan):
+        warnings.append(
+            "flight.launch_angle_deg is not given: the expected range (the blue zone) is "
+            f"that of a vertical launch ({plan.flight.launch_angle_deg:g} deg); give the "
+            "intended launch angle"
+        )
     dwelling = (
         nearest_dwelling_m
         if nearest_dwelling_m is not None

@@ -339,6 +339,19 @@ def test_inverse_answer_below_the_curves_first_angle(plan: dict[str, Any]) -> No
     assert service.run(Plan.model_validate(plan)).expected_range_m == pytest.approx(300, rel=1e-2)
 
 
+def test_a_launch_angle_not_given_is_said(plan: dict[str, Any]) -> None:
+    # The schema's default is vertical: the blue zone shrinks to the site, so say so.
+    plan["flight"].pop("launch_angle_deg", None)
+    answer = service.run(Plan.model_validate(plan))
+    assert answer.launch_angle_deg == 0.0 and answer.expected_range_m == 0.0
+    assert any("flight.launch_angle_deg is not given" in w for w in answer.warnings)
+    launcher = next(c for c in answer.safety_codes if c.code == "LAUNCHER_20_DEG")
+    assert launcher.checked is False
+    plan["flight"]["launch_angle_deg"] = 0.0
+    given = service.run(Plan.model_validate(plan))
+    assert not any("launch_angle_deg is not given" in w for w in given.warnings)
+
+
 def test_red_zone_holds_a_launch_angle_off_a_short_curve(plan: dict[str, Any]) -> None:
     # The curve stops at 10 deg but the flight leans 15 deg: the maximum range is the
     # largest of every angle flown, never below the expected range, and the answer says the
