@@ -3,9 +3,6 @@ headless Debian chromium driven by Playwright, recording every request the page 
 
 from __future__ import annotations
 
-import socket
-import threading
-import time
 from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
@@ -24,34 +21,15 @@ LAUNCH_ARGS = [
 ]
 
 
-def _free_port() -> int:
-    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as sock:
-        sock.bind(("127.0.0.1", 0))
-        return int(sock.getsockname()[1])
-
-
 @pytest.fixture(scope="session")
 def server(tmp_path_factory: pytest.TempPathFactory) -> Iterator[str]:
-    import uvicorn
-
     from app.config import get_settings
     from app.main import create_app
+    from tests.ops.conftest import live_server
 
     db = tmp_path_factory.mktemp("browser") / "rso.sqlite3"
-    port = _free_port()
-    app = create_app(get_settings(db_path=db, workers=2, queue_size=8))
-    config = uvicorn.Config(app, host="127.0.0.1", port=port, log_level="warning")
-    uv = uvicorn.Server(config)
-    thread = threading.Thread(target=uv.run, daemon=True)
-    thread.start()
-    deadline = time.monotonic() + 20
-    while not uv.started:
-        if time.monotonic() > deadline or not thread.is_alive():
-            raise RuntimeError("uvicorn did not start")
-        time.sleep(0.05)
-    yield f"http://127.0.0.1:{port}"
-    uv.should_exit = True
-    thread.join(timeout=10)
+    with live_server(create_app(get_settings(db_path=db, workers=2, queue_size=8))) as base:
+        yield base
 
 
 @pytest.fixture(scope="session")
