@@ -121,15 +121,14 @@ def require_assessment(store: Store, assessment_id: str) -> AssessmentRow:
     return row
 
 
-def record(store: Store, plan_id: str) -> RecordOut:
+def record(store: Store, plan: PlanRow) -> RecordOut:
     """The plan's assessments and decisions, oldest first, and the decision in force."""
-    plan = require_plan(store, plan_id)
-    decisions = store.list_decisions(plan_id)
+    decisions = store.list_decisions(plan.id)
     superseded_by = {d.supersedes: d.id for d in decisions if d.supersedes is not None}
     outs = [decision_out(d, superseded_by.get(d.id)) for d in decisions]
     return RecordOut(
         plan=plan_summary(plan),
-        assessments=[assessment_summary(a) for a in store.list_assessments(plan_id)],
+        assessments=[assessment_summary(a) for a in store.list_assessments(plan.id)],
         decisions=outs,
         # The latest decision is the one in force (nothing can have superseded it yet).
         current_decision=outs[-1] if outs else None,

@@ -49,7 +49,7 @@ def plans_data(store: Store) -> dict[str, Any]:
 
 def plan_data(store: Store, plan_id: str) -> dict[str, Any]:
     row = service.require_plan(store, plan_id)
-    record = service.record(store, plan_id)
+    record = service.record(store, row)
     return {
         "plan": service.plan_out(row).model_dump(),
         "record": record.model_dump(),
@@ -59,7 +59,7 @@ def plan_data(store: Store, plan_id: str) -> dict[str, Any]:
 def datapack_data(store: Store, assessment_id: str) -> dict[str, Any]:
     row = service.require_assessment(store, assessment_id)
     plan = service.require_plan(store, row.plan_id)
-    record = service.record(store, row.plan_id)
+    record = service.record(store, plan)
     return {
         "plan": service.plan_summary(plan).model_dump(),
         "assessment": service.assessment_out(row).model_dump(),

@@ -13,7 +13,7 @@ from hypothesis import strategies as st
 
 from app.examples import example_plan
 from app.schemas.plan import Plan
-from app.services.plans import export_plan, parse_export, plan_json, record
+from app.services.plans import export_plan, parse_export, plan_json, record, require_plan
 from app.store import Store, canonical_json
 from tests.store.conftest import fake_assessment
 
@@ -72,7 +72,7 @@ def test_record_order_current_decision_and_round_trip(steps: list[tuple[Any, ...
     with tempfile.TemporaryDirectory() as tmp:
         here = Store.open(Path(tmp) / "here.sqlite3")
         plan_id = _play(here, steps)
-        rec = record(here, plan_id)
+        rec = record(here, require_plan(here, plan_id))
 
         decided = [s for s in steps if s[0] == "decide"]
         assert [d.note for d in rec.decisions] == [
@@ -96,6 +96,6 @@ def test_record_order_current_decision_and_round_trip(steps: list[tuple[Any, ...
         new = there.import_plan(parse_export(canonical_json(exported).encode()))
         again = export_plan(there, new.id)
         assert _without_ids(again) == _without_ids(exported)
-        assert record(there, new.id).current_decision == (
-            None if rec.current_decision is None else record(there, new.id).decisions[-1]
+        assert record(there, new).current_decision == (
+            None if rec.current_decision is None else record(there, new).decisions[-1]
         )

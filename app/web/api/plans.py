@@ -114,7 +114,7 @@ def read_plan(plan_id: str, store: StoreDep) -> PlanOut:
 
 @router.get("/plans/{plan_id}/record")
 def read_record(plan_id: str, store: StoreDep) -> RecordOut:
-    return service.record(store, plan_id)
+    return service.record(store, service.require_plan(store, plan_id))
 
 
 @router.get("/plans/{plan_id}/export")
