@@ -357,6 +357,12 @@ def _run_paper(
         "max_range_m": LABEL_TARTAGLIA,
         "half_max_range_m": "half of " + LABEL_TARTAGLIA,
     }
+    if paper.expected_range_m > paper.max_range_m:
+        warnings.append(
+            f"eq. 1 at {f.launch_angle_deg:g} deg gives {paper.expected_range_m:,.0f} m, beyond "
+            f"the drag-free maximum 2 x apogee ({paper.max_range_m:,.0f} m): the blue zone is "
+            "larger than the red one; eq. 1 holds for small angles only"
+        )
     v_rail = f.rail_exit_velocity_ms
     wc_angle = wc_range = None
     if f.surface_wind_ms is not None and v_rail is not None:

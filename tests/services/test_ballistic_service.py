@@ -339,6 +339,17 @@ def test_inverse_answer_below_the_curves_first_angle(plan: dict[str, Any]) -> No
     assert service.run(Plan.model_validate(plan)).expected_range_m == pytest.approx(300, rel=1e-2)
 
 
+def test_paper_eq1_beyond_its_own_maximum_is_said(plan: dict[str, Any]) -> None:
+    # V t = 2 h exactly (a drag-free flight): 2 V t sin(theta) passes 2 h beyond 30 deg.
+    h = plan["flight"]["apogee_m_agl"]
+    plan["flight"].update(burnout_velocity_ms=2 * h / 40.0, time_to_apogee_s=40.0)
+    for angle, said in ((29.0, False), (31.0, True)):
+        plan["flight"]["launch_angle_deg"] = angle
+        answer = service.run(Plan.model_validate(plan))
+        assert (answer.expected_range_m > answer.max_range_m) is said
+        assert any("beyond the drag-free maximum" in w for w in answer.warnings) is said
+
+
 def test_a_launch_angle_not_given_is_said(plan: dict[str, Any]) -> None:
     # The schema's default is vertical: the blue zone shrinks to the site, so say so.
     plan["flight"].pop("launch_angle_deg", None)
