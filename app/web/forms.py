@@ -763,12 +763,9 @@ def plan_from_form(
     return plan, FormState(values=dict(values), wind_rows=rows)
 
 
-def state_for_plan_error(
-    values: Mapping[str, str], exc: PlanError
-) -> tuple[FormState, list[FieldError]]:
+def state_for_plan_error(values: Mapping[str, str], exc: PlanError) -> FormState:
     """A service's :class:`PlanError` (after validation) marked on the form."""
-    rows = wind_rows_in(values)
-    return state_with_errors(values, rows, exc.errors), exc.errors
+    return state_with_errors(values, wind_rows_in(values), exc.errors)
 
 
 _LABEL_BY_PATH = {spec.path: spec.label for spec in FIELDS}

@@ -223,8 +223,7 @@ async def _assess(
             return JSONResponse(error_body(exc.errors), 422)
         if values is None:  # a hidden plan_json that is no plan: there is no form to mark
             return _error_page(request, 422, "No plan to assess", exc.errors)
-        state, _errors = forms.state_for_plan_error(values, exc)
-        return _form_page(request, state, 422)
+        return _form_page(request, forms.state_for_plan_error(values, exc), 422)
     except Busy:
         if as_json:
             raise
