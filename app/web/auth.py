@@ -16,6 +16,7 @@ from __future__ import annotations
 import hashlib
 import hmac
 import ipaddress
+import re
 import secrets
 import time
 from typing import Annotated, Any
@@ -32,6 +33,9 @@ CSRF_COOKIE = "rso_csrf"
 CSRF_FIELD = "csrf_token"
 CSRF_HEADER = "X-CSRF-Token"
 SESSION_SECONDS = 12 * 3600
+# A session's expiry: ASCII digits, as few as a Unix time needs (str.isdigit also takes "²",
+# and int() refuses that or 5000 digits with a ValueError: a 500 on every page).
+_EXPIRES = re.compile(r"[0-9]{1,15}")
 
 
 class NotAuthorized(Exception):
@@ -89,7 +93,7 @@ def make_session(request: Request, now: float | None = None) -> str:
 def session_valid(request: Request) -> bool:
     value = request.cookies.get(SESSION_COOKIE, "")
     expires_text, _, signature = value.partition(".")
-    if not expires_text.isdigit() or int(expires_text) < time.time():
+    if not _EXPIRES.fullmatch(expires_text) or int(expires_text) < time.time():
         return False
     fingerprint = _token_fingerprint(_settings(request))
     expected = _sign(_key(request), f"session:{expires_text}:{fingerprint}")

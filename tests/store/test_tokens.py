@@ -3,6 +3,8 @@ on every page form); reads stay open; no token means loopback only."""
 
 from __future__ import annotations
 
+import asyncio
+import json
 import re
 import subprocess
 import sys
@@ -218,3 +220,45 @@ def test_pages_say_a_login_is_needed(token_client: TestClient, app_client: TestC
     page = token_client.get("/plans").text
     assert 'id="login-notice"' in page and "/login?next=/plans" in page
     assert 'id="login-notice"' not in app_client.get("/plans").text
+
+
+def _raw_get(app: Any, path: str, cookie: bytes) -> tuple[int, bytes]:
+    """One GET through the whole app with the Cookie header's bytes exactly as given (an HTTP
+    client re-encodes a byte like 0xB2; a server decodes it as Latin-1: "²")."""
+    sent: list[dict[str, Any]] = []
+    scope = {
+        "type": "http",
+        "asgi": {"version": "3.0"},
+        "http_version": "1.1",
+        "method": "GET",
+        "scheme": "http",
+        "path": path,
+        "raw_path": path.encode(),
+        "query_string": b"",
+        "root_path": "",
+        "headers": [(b"host", b"testserver"), (b"cookie", cookie)],
+        "client": ("127.0.0.1", 50000),
+        "server": ("testserver", 80),
+    }
+
+    async def receive() -> dict[str, Any]:
+        return {"type": "http.request", "body": b"", "more_body": False}
+
+    async def send(message: dict[str, Any]) -> None:
+        sent.append(message)
+
+    asyncio.run(app(scope, receive, send))
+    body = b"".join(m.get("body", b"") for m in sent if m["type"] == "http.response.body")
+    return sent[0]["status"], body
+
+
+@pytest.mark.parametrize("expires", [b"\xb2", b"1" * 5000], ids=["superscript two", "5000 digits"])
+def test_a_session_cookie_with_odd_digits_is_no_session_not_a_500(
+    token_client: TestClient, expires: bytes
+) -> None:
+    """str.isdigit() takes these; int() refused them (a 500 on every page)."""
+    for path in ("/login.json", "/plans", "/login"):
+        status, body = _raw_get(token_client.app, path, b"rso_session=" + expires + b".ab12")
+        assert status == 200, (path, body[:300])
+    status, body = _raw_get(token_client.app, "/login.json", b"rso_session=" + expires + b".x")
+    assert json.loads(body) == {"token_required": True, "logged_in": False}
