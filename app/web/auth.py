@@ -247,13 +247,7 @@ def _safe_next(value: object) -> str:
 def _login_context(
     request: Request, error: str | None = None, nxt: str = "/plans"
 ) -> dict[str, Any]:
-    settings = _settings(request)
-    return {
-        "token_required": token_required(settings),
-        "logged_in": session_valid(request),
-        "next": _safe_next(nxt),
-        "error": error,
-    }
+    return {**login_data(request), "next": _safe_next(nxt), "error": error}
 
 
 def login_data(request: Request) -> dict[str, Any]:
