@@ -15,8 +15,6 @@ from app.schemas.plan import IsoDatetime, Plan, Site, StrictModel, Wind
 EXPORT_FORMAT = "rso-planner/plan-export"
 EXPORT_FORMAT_VERSION = 1
 
-Name = Field(min_length=1, max_length=200)
-
 
 # -- in ----------------------------------------------------------------------------------
 
