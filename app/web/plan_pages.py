@@ -20,7 +20,7 @@ from starlette.datastructures import FormData, UploadFile
 
 from app.errors import FieldError, NotFound, PlanError
 from app.schemas.plan import Plan, Wind
-from app.schemas.store import AssessmentIn
+from app.schemas.store import AssessmentIn, DecisionIn
 from app.services import plans as service
 from app.store import AssessmentRow, Conflict, PlanRow, Store
 from app.web.auth import check_page_write, render_form_page
@@ -204,9 +204,11 @@ async def save_plan_form(request: Request, store: StoreDep) -> Response:
     try:
         plan = _plan_from_form(form)
         name = _text(form, "name") or service.default_plan_name(plan)
+        if len(name) > 200:  # as ?name= of POST /api/v1/plans: refused, never cut
+            raise PlanError.single("name", f"at most 200 characters (this one has {len(name)})")
     except PlanError as exc:
         return _plans_page(request, store, exc.errors, 422)
-    row = await run_in_threadpool(store.add_plan, name[:200], service.plan_json(plan))
+    row = await run_in_threadpool(store.add_plan, name, service.plan_json(plan))
     return RedirectResponse(f"/plans/{row.id}", 303)
 
 
@@ -340,10 +342,24 @@ async def decide_form(assessment_id: str, request: Request, store: StoreDep) -> 
         errors.append(FieldError("name", "the RSO's name is needed"))
     if not role:
         errors.append(FieldError("role", "the role is needed (for example RSO)"))
+    decision: DecisionIn | None = None
     if not errors:
+        # The API's own rules (lengths): the record keeps what was typed or refuses it.
+        fields = {"status": status, "name": name, "role": role, "note": note}
+        try:
+            decision = DecisionIn.model_validate({**fields, "supersedes": supersedes})
+        except ValidationError as exc:
+            errors = field_errors_from_pydantic(exc.errors())
+    if decision is not None:
         try:
             await run_in_threadpool(
-                store.add_decision, assessment_id, status, name[:200], role[:200], note, supersedes
+                store.add_decision,
+                assessment_id,
+                decision.status,
+                decision.name,
+                decision.role,
+                decision.note,
+                decision.supersedes,
             )
         except Conflict as exc:
             errors.append(FieldError("supersedes", str(exc)))

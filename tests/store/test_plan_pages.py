@@ -161,3 +161,32 @@ def test_pasted_json_no_guard_saw_is_a_422_naming_the_field(
         assert f"<code>{field}</code>" in r.text and words in r.text, (label, field)
     assert _store(app_client).counts()["plans"] == 1
     assert _store(app_client).list_assessments(plan_id) == []
+
+
+def test_page_forms_refuse_what_the_api_refuses_and_never_cut_it(
+    app_client: TestClient, small_plan: dict[str, Any]
+) -> None:
+    """A name past 200 characters (or a note past 10 000) was cut short and kept; the API
+    refuses it. The pages now refuse it too, naming the field, and write nothing."""
+    plan_id = app_client.post("/api/v1/plans", json=small_plan).json()["id"]
+    store = _store(app_client)
+    assessment = fake_assessment(store, plan_id)
+    csrf = _csrf(app_client, f"/plans/{plan_id}")
+    body = {"status": "go", "name": "A. Officer", "role": "RSO", "note": ""}
+    path = f"/assessments/{assessment.id}/decisions"
+    for field, value in (("name", "N" * 201), ("role", "R" * 201), ("note", "n" * 10_001)):
+        r = app_client.post(path, data={"csrf_token": csrf, **body, field: value})
+        assert r.status_code == 422 and f"<code>{field}</code>" in r.text, field
+        api = app_client.post(f"/api/v1{path}", json={**body, field: value})
+        assert api.status_code == 422 and api.json()["errors"][0]["field"] == field
+    assert store.list_decisions(plan_id) == []
+    r = app_client.post(path, data={"csrf_token": csrf, **body}, follow_redirects=False)
+    assert r.status_code == 303 and len(store.list_decisions(plan_id)) == 1
+    long_name = {"csrf_token": csrf, "plan": json.dumps(small_plan), "name": "P" * 201}
+    r = app_client.post("/plans", data=long_name)
+    assert r.status_code == 422 and "<code>name</code>" in r.text
+    assert (
+        app_client.post("/api/v1/plans", params={"name": "P" * 201}, json=small_plan).status_code
+        == 422
+    )
+    assert store.counts()["plans"] == 1
