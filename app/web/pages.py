@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import asyncio
 import functools
-import json
 import logging
 from typing import Any
 
@@ -181,10 +180,7 @@ def plan_from_json_text(text: str) -> Plan:
     """A plan from JSON text (the results page carries its plan this way)."""
     if not text.strip():
         raise PlanError.single("plan_json", "missing: submit the plan from the results page")
-    try:
-        data = json.loads(text)
-    except json.JSONDecodeError as exc:
-        raise PlanError.single("plan_json", f"not valid JSON: {exc.msg}") from exc
+    data = forms.read_json_text(text, "plan_json")
     try:
         return Plan.model_validate(data)
     except ValidationError as exc:

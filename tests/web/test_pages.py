@@ -714,3 +714,41 @@ def test_safety_codes_and_warnings_name_the_form_fields_on_the_page(client: Test
     assert 'give "Smallest site dimension"' in page
     assert 'give "Nearest dwelling"' in page
     assert 'give "Rail exit velocity"' in page
+
+
+DEEP = "[" * 40_000 + "]" * 40_000  # past the parser's stack, under the body limit
+SURROGATE_FEATURES = (
+    '{"type": "FeatureCollection", "frame": "local_m", "features": [{"type": "Feature",'
+    ' "properties": {"kind": "dwelling", "name": "\\ud800"},'
+    ' "geometry": {"type": "Point", "coordinates": [1, 1]}}]}'
+)
+
+
+@pytest.mark.parametrize(
+    ("text", "words"),
+    [
+        (DEEP, "nested deeper than"),
+        (SURROGATE_FEATURES, "unpaired UTF-16 surrogate"),
+        ('{"type": "FeatureCollection", "features": [], "x": NaN}', "NaN"),
+    ],
+)
+def test_features_json_the_api_refuses_is_marked_on_the_form(
+    client: TestClient, text: str, words: str
+) -> None:
+    # Were 500s (RecursionError; a surrogate that broke the page's plan_json).
+    values = example_form()
+    values["features_geojson"] = text
+    response = client.post("/assess", data=values)
+    assert response.status_code == 422
+    assert words in html.unescape(error_text(response.text, "features_geojson"))
+    twin = client.post("/assess.json", data=values)
+    assert twin.status_code == 422
+    assert all(e["field"].startswith("features") for e in twin.json()["errors"])
+
+
+@pytest.mark.parametrize("path", ["/assess", "/edit", "/assess/map", "/assess/zones.geojson"])
+def test_plan_json_nested_past_the_parser_is_a_422_page(client: TestClient, path: str) -> None:
+    response = client.post(path, data={"plan_json": DEEP})
+    assert response.status_code == 422
+    assert "<strong>plan_json</strong>" in response.text
+    assert "nested deeper than" in response.text
