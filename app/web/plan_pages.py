@@ -220,7 +220,8 @@ async def import_plan_form(request: Request, store: StoreDep) -> Response:
     try:
         if not isinstance(upload, UploadFile):
             raise PlanError.single("file", "choose an exported plan file (.json)")
-        doc = service.parse_export(await upload.read())
+        # Parsing and checking a file of megabytes takes a second: not on the event loop.
+        doc = await run_in_threadpool(service.parse_export, await upload.read())
         row = await run_in_threadpool(store.import_plan, doc)
     except PlanError as exc:
         return _plans_page(request, store, exc.errors, 422)

@@ -253,3 +253,36 @@ def test_the_page_upload_refuses_them_as_a_page_and_writes_nothing(
         assert r.status_code == 422, (label, r.status_code)
         assert f"<code>{field}</code>" in r.text, label
         assert _store(app_client).counts() == before, label
+
+
+def test_imports_parse_off_the_event_loop(
+    app_client: TestClient, small_plan: dict[str, Any], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Both import routes hand the file to parse_export in a worker thread (no running event
+    loop there), so a file of megabytes does not stall every other request."""
+    import asyncio
+
+    from app.services import plans
+
+    real = plans.parse_export
+    loops: list[bool] = []
+
+    def watched(raw: bytes) -> Any:
+        try:
+            asyncio.get_running_loop()
+            loops.append(True)
+        except RuntimeError:
+            loops.append(False)
+        return real(raw)
+
+    monkeypatch.setattr(plans, "parse_export", watched)
+    raw = app_client.get(f"/api/v1/plans/{_plan_with_record(app_client, small_plan)}/export")
+    assert _import(app_client, raw.content).status_code == 201
+    page = app_client.get("/plans").text
+    csrf = page.split('name="csrf_token" value="', 1)[1].split('"', 1)[0]
+    files = {"file": ("plan.json", raw.content, "application/json")}
+    r = app_client.post(
+        "/plans/import", data={"csrf_token": csrf}, files=files, follow_redirects=False
+    )
+    assert r.status_code == 303
+    assert loops == [False, False]

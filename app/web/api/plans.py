@@ -135,7 +135,8 @@ async def import_plan(request: Request, store: StoreDep, settings: SettingsDep) 
         raise PlanError.single(
             "body", f"{len(raw)} bytes is above this server's limit of {settings.max_upload_bytes}"
         )
-    doc = service.parse_export(raw)
+    # Parsing and checking a file of megabytes takes a second: not on the event loop.
+    doc = await run_in_threadpool(service.parse_export, raw)
     try:
         row = await run_in_threadpool(store.import_plan, doc)
     except Conflict as exc:
