@@ -3,7 +3,6 @@ on every page form); reads stay open; no token means loopback only."""
 
 from __future__ import annotations
 
-import asyncio
 import json
 import re
 import subprocess
@@ -222,7 +221,7 @@ def test_pages_say_a_login_is_needed(token_client: TestClient, app_client: TestC
     assert 'id="login-notice"' not in app_client.get("/plans").text
 
 
-def _raw_get(app: Any, path: str, cookie: bytes) -> tuple[int, bytes]:
+def _raw_get(client: TestClient, path: str, cookie: bytes) -> tuple[int, bytes]:
     """One GET through the whole app with the Cookie header's bytes exactly as given (an HTTP
     client re-encodes a byte like 0xB2; a server decodes it as Latin-1: "²")."""
     sent: list[dict[str, Any]] = []
@@ -247,7 +246,8 @@ def _raw_get(app: Any, path: str, cookie: bytes) -> tuple[int, bytes]:
     async def send(message: dict[str, Any]) -> None:
         sent.append(message)
 
-    asyncio.run(app(scope, receive, send))
+    # On the client's own event loop (its portal), where its app runs.
+    client.portal.call(client.app, scope, receive, send)  # type: ignore[union-attr]
     body = b"".join(m.get("body", b"") for m in sent if m["type"] == "http.response.body")
     return sent[0]["status"], body
 
@@ -258,7 +258,7 @@ def test_a_session_cookie_with_odd_digits_is_no_session_not_a_500(
 ) -> None:
     """str.isdigit() takes these; int() refused them (a 500 on every page)."""
     for path in ("/login.json", "/plans", "/login"):
-        status, body = _raw_get(token_client.app, path, b"rso_session=" + expires + b".ab12")
+        status, body = _raw_get(token_client, path, b"rso_session=" + expires + b".ab12")
         assert status == 200, (path, body[:300])
-    status, body = _raw_get(token_client.app, "/login.json", b"rso_session=" + expires + b".x")
+    status, body = _raw_get(token_client, "/login.json", b"rso_session=" + expires + b".x")
     assert json.loads(body) == {"token_required": True, "logged_in": False}
