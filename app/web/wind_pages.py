@@ -8,7 +8,6 @@ token of app.web.auth; they change nothing on the server, so no login is asked f
 
 from __future__ import annotations
 
-import json
 from collections.abc import Mapping, Sequence
 from datetime import date as Date
 from datetime import datetime
@@ -25,6 +24,7 @@ from app.config import Settings
 from app.errors import FieldError, PlanError, ServiceUnavailable
 from app.schemas.plan import Plan, Wind
 from app.schemas.window import WindowAnswer
+from app.services import plans as plans_service
 from app.services import wind as wind_service
 from app.services import window as window_service
 from app.store import Store
@@ -303,10 +303,11 @@ def _plan_from(form: FormData) -> Plan:
     text = _text(form, "plan")
     if not text:
         raise PlanError.single("plan", "paste the plan (JSON, as rsoplan example prints)")
+    # load_json refuses what the API's body guard refuses (deep nesting, NaN, huge numbers)
+    # as a PlanError on "plan": this text reaches no guard.
+    data = plans_service.load_json(text, "plan")
     try:
-        return Plan.model_validate(json.loads(text))
-    except json.JSONDecodeError as exc:
-        raise PlanError.single("plan", f"not JSON: {exc.msg} (line {exc.lineno})") from exc
+        return Plan.model_validate(data)
     except ValueError as exc:
         raise _errors_under("plan", exc) from exc
 

@@ -195,3 +195,26 @@ def test_window_flies_a_motor_uploaded_to_the_app(client: TestClient) -> None:
     page = client.post("/window", data=form, headers={"accept": "application/json"})
     assert page.status_code == 200, page.text
     assert page.json()["window"] == answer.json()
+
+
+@pytest.mark.parametrize(
+    ("plan_text", "says"),
+    [
+        ("[" * 5_000 + "]" * 5_000, "nested deeper"),
+        ('{"rocket": NaN}', "NaN"),
+        ("{not json", "not JSON"),
+    ],
+)
+def test_window_form_refuses_hostile_plan_text_on_the_plan_field(
+    client: TestClient, plan_text: str, says: str
+) -> None:
+    # The page's plan box reaches no body guard: it must refuse what the API refuses, as a
+    # 422 on "plan", never a 500.
+    token = re.search(r'name="csrf_token" value="([^"]+)"', client.get("/window").text)
+    assert token
+    form = {"csrf_token": token.group(1), "plan": plan_text, "source": "date", "date": "2026-06-13"}
+    page = client.post("/window", data=form, headers={"accept": "application/json"})
+    assert page.status_code == 422, page.text
+    errors = page.json()["errors"]
+    assert [e["field"] for e in errors] == ["plan"]
+    assert says in errors[0]["message"]
