@@ -53,11 +53,13 @@ class Site(StrictModel):
 class Parachute(StrictModel):
     """One of four ways (API.md): size and Cd, drag area, descent rate, sea-level rate."""
 
-    diameter_m: float | None = Field(default=None, ge=0)
-    cd: float | None = Field(default=None, ge=0)
-    cd_area_m2: float | None = Field(default=None, ge=0)
-    descent_rate_ms: float | None = Field(default=None, gt=0)
-    sea_level_descent_rate_ms: float | None = Field(default=None, gt=0)
+    # Upper bounds far beyond any real recovery system (the largest HPR mains are ~5 m):
+    # they stop a typo such as 1e306 m from overflowing the drag area into a 500.
+    diameter_m: float | None = Field(default=None, ge=0, le=100)
+    cd: float | None = Field(default=None, ge=0, le=10)
+    cd_area_m2: float | None = Field(default=None, ge=0, le=10_000)
+    descent_rate_ms: float | None = Field(default=None, gt=0, le=1_000)
+    sea_level_descent_rate_ms: float | None = Field(default=None, gt=0, le=1_000)
 
     @model_validator(mode="after")
     def _exactly_one_way(self) -> Parachute:

@@ -142,3 +142,21 @@ def test_server_sample_cap_is_a_setting(plan: dict[str, Any], tmp_path: Any) -> 
         response = small.post("/api/v1/drift", json=plan)  # the example asks for 200
     assert response.status_code == 422
     assert response.json()["errors"][0]["field"] == "simulation.samples"
+
+
+@pytest.mark.parametrize(
+    ("chute", "field"),
+    [
+        ({"diameter_m": 1e306, "cd": 1.5}, "rocket.drogue.diameter_m"),
+        ({"diameter_m": 1.0, "cd": 1e300}, "rocket.drogue.cd"),
+        ({"cd_area_m2": 1e308}, "rocket.drogue.cd_area_m2"),
+        ({"descent_rate_ms": 1e308}, "rocket.drogue.descent_rate_ms"),
+    ],
+)
+def test_absurd_parachute_sizes_are_refused_not_a_500(
+    client: TestClient, plan: dict[str, Any], chute: dict[str, float], field: str
+) -> None:
+    plan["rocket"]["drogue"] = chute
+    response = client.post("/api/v1/drift", json=plan)
+    assert response.status_code == 422, response.text
+    assert field in [e["field"] for e in response.json()["errors"]]
