@@ -58,13 +58,11 @@ def _read_text(source: str, field: str) -> str:
 
 
 def _read_json(source: str, field: str) -> Any:
-    text = _read_text(source, field)
-    try:
-        return json.loads(text)
-    except json.JSONDecodeError as exc:
-        raise PlanError.single(
-            field, f"not JSON: {exc.msg} at line {exc.lineno} column {exc.colno}"
-        ) from exc
+    # The same reader as the pages' JSON fields: what the API's body guard refuses (NaN,
+    # nesting past the parser's stack, integers past 4300 digits) is an error on `field`.
+    from app.services.plans import load_json
+
+    return load_json(_read_text(source, field), field)
 
 
 def _read_plan(source: str) -> Plan:

@@ -512,3 +512,21 @@ def test_window_flies_an_uploaded_motor(
     assert code == 2 and out == ""
     assert err.startswith("error: motor.motor_id: 2026-06-13 10:00Z: ")
     assert not missing.exists()
+
+
+@pytest.mark.parametrize(
+    ("text", "says"),
+    [
+        ("[" * 5_000 + "]" * 5_000, "nested deeper"),
+        ('{"rocket": NaN}', "NaN"),
+        ("9" * 5_000, "digits"),
+    ],
+)
+def test_hostile_plan_files_exit_2_naming_the_plan(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], text: str, says: str
+) -> None:
+    path = tmp_path / "plan.json"
+    path.write_text(text)
+    assert main(["drift", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("error: plan: ") and says in err
