@@ -58,11 +58,18 @@ def _read_text(source: str, field: str) -> str:
 
 
 def _read_json(source: str, field: str) -> Any:
-    # The same reader as the pages' JSON fields: what the API's body guard refuses (NaN,
-    # nesting past the parser's stack, integers past 4300 digits) is an error on `field`.
-    from app.services.plans import load_json
-
-    return load_json(_read_text(source, field), field)
+    text = _read_text(source, field)
+    try:
+        # NaN and Infinity parse here so that the plan's validation names their field.
+        return json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise PlanError.single(
+            field, f"not JSON: {exc.msg} at line {exc.lineno} column {exc.colno}"
+        ) from exc
+    except RecursionError as exc:
+        raise PlanError.single(field, "not JSON this program can read: nested too deep") from exc
+    except ValueError as exc:  # an integer past Python's 4,300-digit limit
+        raise PlanError.single(field, f"not JSON this program can read: {exc}") from exc
 
 
 def _read_plan(source: str) -> Plan:

@@ -517,8 +517,7 @@ def test_window_flies_an_uploaded_motor(
 @pytest.mark.parametrize(
     ("text", "says"),
     [
-        ("[" * 5_000 + "]" * 5_000, "nested deeper"),
-        ('{"rocket": NaN}', "NaN"),
+        ("[" * 100_000 + "]" * 100_000, "nested too deep"),
         ("9" * 5_000, "digits"),
     ],
 )
