@@ -8,6 +8,7 @@ token of app.web.auth; they change nothing on the server, so no login is asked f
 
 from __future__ import annotations
 
+import json
 from collections.abc import Mapping, Sequence
 from datetime import date as Date
 from datetime import datetime
@@ -305,7 +306,15 @@ def _plan_from(form: FormData) -> Plan:
         raise PlanError.single("plan", "paste the plan (JSON, as rsoplan example prints)")
     # load_json refuses what the API's body guard refuses (deep nesting, NaN, huge numbers)
     # as a PlanError on "plan": this text reaches no guard.
-    data = plans_service.load_json(text, "plan")
+    try:
+        data = plans_service.load_json(text, "plan")
+    except PlanError as exc:
+        cause = exc.__cause__
+        if isinstance(cause, json.JSONDecodeError):  # this page's own wording for bad JSON
+            raise PlanError.single(
+                "plan", f"not JSON: {cause.msg} (line {cause.lineno})"
+            ) from cause
+        raise
     try:
         return Plan.model_validate(data)
     except ValueError as exc:
