@@ -125,7 +125,13 @@ class Flight(StrictModel):
     main_deploy_m_agl: float | None = Field(
         default=None, ge=0, description="main deployment altitude AGL; default: at apogee"
     )
-    launch_angle_deg: float = Field(default=0.0, ge=0, le=90, description="from vertical")
+    launch_angle_deg: float | None = Field(
+        default=None,
+        ge=0,
+        le=90,
+        description="from vertical; not given = vertical, said in warnings (so a saved plan "
+        "keeps 'not given' rather than an explicit 0)",
+    )
     launch_azimuth_deg: float = Field(default=0.0, ge=0, le=360, description="rail leans to")
     # Bounds far beyond any amateur rocket: they keep eq. 1's product V t finite.
     burnout_velocity_ms: float | None = Field(default=None, gt=0, le=20_000)
@@ -136,6 +142,11 @@ class Flight(StrictModel):
     apogee_offset_east_m: float = 0.0
     apogee_offset_north_m: float = 0.0
     launch_time: IsoDatetime | None = None
+
+    @property
+    def launch_angle_or_vertical_deg(self) -> float:
+        """The launch angle flown: the given one, else vertical."""
+        return 0.0 if self.launch_angle_deg is None else self.launch_angle_deg
 
     @model_validator(mode="after")
     def _deploy_below_apogee(self) -> Flight:

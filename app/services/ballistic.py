@@ -237,7 +237,7 @@ def _numeric_setup(plan: Plan, motors: MotorLookup | None, warnings: list[str]) 
         )
 
     # 0 deg always flies: the inverse answer needs the curve from vertical.
-    angles = sorted(set(_curve_angles(plan)) | {flight.launch_angle_deg, 0.0})
+    angles = sorted(set(_curve_angles(plan)) | {flight.launch_angle_or_vertical_deg, 0.0})
     return _Numeric(fly(angles), thrust_to_weight, motor, fly, profile)
 
 
@@ -247,7 +247,7 @@ def _index(result: TrajectoryResult, angle: float) -> int:
 
 def _paper(plan: Plan, warnings: list[str]) -> tuple[PaperEstimate, list[RangePoint], bool]:
     f = plan.flight
-    theta = f.launch_angle_deg
+    theta = f.launch_angle_or_vertical_deg
     h = f.apogee_m_agl
     curve = _curve_angles(plan)
     use_vt = f.burnout_velocity_ms is not None and f.time_to_apogee_s is not None
@@ -282,7 +282,7 @@ def _paper_ranges(plan: Plan, angles_deg: float | list[float], use_vt: bool) -> 
 
 def _launch_angle_given(plan: Plan) -> bool:
     """Whether the plan says its launch angle (else the schema's default, vertical, is used)."""
-    return "launch_angle_deg" in plan.flight.model_fields_set
+    return plan.flight.launch_angle_deg is not None
 
 
 def _safety_codes(
@@ -325,7 +325,7 @@ def run(
     if not _launch_angle_given(plan):
         warnings.append(
             "flight.launch_angle_deg is not given: the expected range (the blue zone) is "
-            f"that of a vertical launch ({plan.flight.launch_angle_deg:g} deg); give the "
+            "that of a vertical launch (0 deg); give the "
             "intended launch angle"
         )
     dwelling = (
@@ -359,7 +359,8 @@ def _run_paper(
     }
     if paper.expected_range_m > paper.max_range_m:
         warnings.append(
-            f"eq. 1 at {f.launch_angle_deg:g} deg gives {paper.expected_range_m:,.0f} m, beyond "
+            f"eq. 1 at {f.launch_angle_or_vertical_deg:g} deg gives "
+            f"{paper.expected_range_m:,.0f} m, beyond "
             f"the drag-free maximum 2 x apogee ({paper.max_range_m:,.0f} m): the blue zone is "
             "larger than the red one; eq. 1 holds for small angles only"
         )
@@ -400,7 +401,7 @@ def _run_paper(
     methods["safety_codes"] = "flight.apogee_m_agl (the plan's expected apogee)"
     return BallisticAnswer(
         method="paper",
-        launch_angle_deg=f.launch_angle_deg,
+        launch_angle_deg=f.launch_angle_or_vertical_deg,
         launch_azimuth_deg=f.launch_azimuth_deg,
         expected_range_m=paper.expected_range_m,
         max_range_m=paper.max_range_m,
@@ -441,7 +442,7 @@ def _run_numeric(
     f = plan.flight
     num = _numeric_setup(plan, motors, warnings)
     main = num.main
-    theta = f.launch_angle_deg
+    theta = f.launch_angle_or_vertical_deg
     i = _index(main, theta)
     curve_angles = _curve_angles(plan)
     curve_idx = [_index(main, a) for a in curve_angles]

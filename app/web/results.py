@@ -151,7 +151,9 @@ def figures_for(
     if ballistic:
         dwelling = answer.get("nearest_dwelling_m") or plan.site.distance_to_nearest_dwelling_m
         curve = plots.range_figure(
-            ballistic, launch_angle_deg=plan.flight.launch_angle_deg, dwelling_m=dwelling
+            ballistic,
+            launch_angle_deg=plan.flight.launch_angle_or_vertical_deg,
+            dwelling_m=dwelling,
         )
         if curve is not None:
             figures["range"] = curve
@@ -266,7 +268,12 @@ def input_rows(plan: Plan) -> list[tuple[str, str]]:
         ),
         (
             "Launch angle",
-            f"{f.launch_angle_deg:g} deg from vertical, toward {f.launch_azimuth_deg:g} deg",
+            (
+                f"{f.launch_angle_deg:g} deg from vertical"
+                if f.launch_angle_deg is not None
+                else "not given (vertical assumed)"
+            )
+            + f", toward {f.launch_azimuth_deg:g} deg",
         ),
         ("Launch time", f.launch_time.isoformat() if f.launch_time else "not given"),
         (

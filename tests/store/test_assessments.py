@@ -173,3 +173,18 @@ def test_pages_offer_kml_only_for_a_site_with_coordinates(
             assert f"/api/v1/assessments/{assessment['id']}/zones.geojson" in html
             assert (kml_link in html) is (kml_status == 200), (coordinates, html)
         assert ("KML needs the site's latitude and longitude" in pack) is (kml_status == 422)
+
+
+def test_a_saved_plan_keeps_a_launch_angle_not_given(
+    client: TestClient, plan: dict[str, Any]
+) -> None:
+    # The store keeps every default of a plan; "not given" must survive that, so the
+    # ballistic answer still warns and the launcher check still reads "not checked".
+    del plan["flight"]["launch_angle_deg"]
+    direct = client.post("/api/v1/assess", json=plan).json()["ballistic"]
+    _plan_id, assessment = _assessed_plan(client, plan)
+    for ballistic in (direct, assessment["answer"]["ballistic"]):
+        assert any("launch_angle_deg is not given" in w for w in ballistic["warnings"])
+        [launcher] = [c for c in ballistic["safety_codes"] if c["code"] == "LAUNCHER_20_DEG"]
+        assert launcher["met"] is None
+        assert ballistic["expected_range_m"] == 0.0
