@@ -9,7 +9,6 @@ from typing import Any
 
 import pytest
 
-from app.examples import example_plan
 from app.services import forecast
 from tests.browser.conftest import RecordedPage
 from tests.services import openmeteo_mock
@@ -18,7 +17,6 @@ pytestmark = pytest.mark.browser
 
 FIXTURES = Path(__file__).resolve().parent.parent / "fixtures" / "wind"
 PLOT_TIMEOUT_MS = 30_000
-GRANTED = [[-2.66, 51.40], [-2.46, 51.40], [-2.46, 51.52], [-2.66, 51.52], [-2.66, 51.40]]
 
 
 def _submit(page: Any) -> None:
@@ -57,18 +55,7 @@ def test_bad_paste_marks_the_field(server: str, desktop: RecordedPage) -> None:
 
 
 def test_window_timeline_and_zones(server: str, tablet: RecordedPage) -> None:
-    plan = example_plan()
-    plan["site"].update({"lat": 51.45, "lon": -2.58, "elevation_m": 229.0})
-    plan["features"] = {
-        "type": "FeatureCollection",
-        "features": [
-            {
-                "type": "Feature",
-                "properties": {"kind": "parcel", "permission": "granted", "name": "Home farm"},
-                "geometry": {"type": "Polygon", "coordinates": [GRANTED]},
-            }
-        ],
-    }
+    plan = openmeteo_mock.site_plan()
     levels = forecast.levels_for(8000)
     hours = forecast.parse_response(
         openmeteo_mock.recorded(), date(2026, 6, 13), lat=51.45, lon=-2.58, levels=levels

@@ -19,6 +19,28 @@ FIXTURE = (
     / "openmeteo_bristol_2026-06-13.json"
 )
 RECORDED_DAY = "2026-06-13"
+# The site the recording was made for, and a parcel around it whose owner said yes.
+SITE = {"lat": 51.45, "lon": -2.58, "elevation_m": 229.0}
+GRANTED = [[-2.66, 51.40], [-2.46, 51.40], [-2.46, 51.52], [-2.66, 51.52], [-2.66, 51.40]]
+
+
+def site_plan() -> dict[str, Any]:
+    """The built-in example flown from the recorded site, inside a granted parcel."""
+    from app.examples import example_plan
+
+    data = example_plan()
+    data["site"].update(SITE)
+    data["features"] = {
+        "type": "FeatureCollection",
+        "features": [
+            {
+                "type": "Feature",
+                "properties": {"kind": "parcel", "permission": "granted", "name": "Home farm"},
+                "geometry": {"type": "Polygon", "coordinates": [GRANTED]},
+            }
+        ],
+    }
+    return data
 
 
 def recorded() -> dict[str, Any]:

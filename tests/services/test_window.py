@@ -16,23 +16,11 @@ from tests.services import openmeteo_mock
 URL = "https://api.open-meteo.com/v1/forecast"
 MPH = 0.44704
 NOON = datetime(2026, 6, 13, 12, tzinfo=UTC)
-GRANTED = [[-2.66, 51.40], [-2.46, 51.40], [-2.46, 51.52], [-2.66, 51.52], [-2.66, 51.40]]
 
 
 def _plan(**flight: Any) -> Plan:
-    data = example_plan()
-    data["site"].update({"lat": 51.45, "lon": -2.58, "elevation_m": 229.0})
+    data = openmeteo_mock.site_plan()
     data["flight"].update(flight)
-    data["features"] = {
-        "type": "FeatureCollection",
-        "features": [
-            {
-                "type": "Feature",
-                "properties": {"kind": "parcel", "permission": "granted", "name": "Home farm"},
-                "geometry": {"type": "Polygon", "coordinates": [GRANTED]},
-            }
-        ],
-    }
     return Plan.model_validate(data)
 
 

@@ -14,24 +14,10 @@ from fastapi.testclient import TestClient
 from app.examples import example_plan
 from tests.services import openmeteo_mock
 
-GRANTED = [[-2.66, 51.40], [-2.46, 51.40], [-2.46, 51.52], [-2.66, 51.52], [-2.66, 51.40]]
-
 
 @pytest.fixture
 def site_plan() -> dict[str, Any]:
-    data = example_plan()
-    data["site"].update({"lat": 51.45, "lon": -2.58, "elevation_m": 229.0})
-    data["features"] = {
-        "type": "FeatureCollection",
-        "features": [
-            {
-                "type": "Feature",
-                "properties": {"kind": "parcel", "permission": "granted", "name": "Home farm"},
-                "geometry": {"type": "Polygon", "coordinates": [GRANTED]},
-            }
-        ],
-    }
-    return data
+    return openmeteo_mock.site_plan()
 
 
 @pytest.fixture
