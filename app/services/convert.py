@@ -14,18 +14,24 @@ Stable entry points (other services import them):
 - ``member_profiles_from_plan(plan) -> (profiles, weights | None)``: ``wind.members`` as
   profiles in the block's units, direction and extension (docs/ensembles.md),
 - ``flight_from_plan(plan) -> DescentFlight``,
+- ``error_model_from_plan(plan) -> ErrorModel`` (the plan's) and ``run_error_model(plan,
+  errors) -> ErrorModel`` (the one the samples are drawn with: with members, k_random x
+  ``k_residual(plan)``), shared by the drift and the whole flight,
 - ``apogee_of(plan) -> float``: the given (or already flown) apogee AGL, else PlanError,
-- ``plan_error(exc, fields)``: a ModelInputError turned into a PlanError with the plan's name.
+- ``plan_error(exc, fields)``: a ModelInputError turned into a PlanError with the plan's name;
+  ``checked(build, fields, default)``: ``build()`` with that translation.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping
+from dataclasses import replace
 from typing import TypeVar
 
 from app.errors import PlanError
 from app.physics.atmosphere import Atmosphere
 from app.physics.descent import Chute, DescentBody
+from app.physics.drift import ErrorModel
 from app.physics.errors import ModelInputError
 from app.physics.layers import DescentFlight
 from app.physics.wind import WindExtension, WindLevel, WindProfile
@@ -67,6 +73,18 @@ FLIGHT_FIELDS = {
     "layer_m": "simulation.layer_m",
 }
 
+SIMULATION_FIELDS = {
+    "kind": "simulation.error_model",
+    "correlation_length_m": "simulation.correlation_length_m",
+    "k_random": "simulation.k_random",
+    "k_variability": "simulation.k_variability",
+    "samples": "simulation.samples",
+    **FLIGHT_FIELDS,
+}
+# With wind.members the randomness sigmas are this times the paper's (times k_random): the
+# residual small-scale errors around a member (docs/ensembles.md, "Residual errors").
+DEFAULT_K_RESIDUAL = 0.75
+
 T = TypeVar("T")
 
 
@@ -76,7 +94,8 @@ def plan_error(exc: ModelInputError, fields: Mapping[str, str], default: str = "
     return PlanError.single(fields.get(name, fields.get(exc.name, default)), exc.message)
 
 
-def _checked(build: Callable[[], T], fields: Mapping[str, str], default: str) -> T:
+def checked(build: Callable[[], T], fields: Mapping[str, str], default: str = "plan") -> T:
+    """``build()``, a ModelInputError it raises turned into a PlanError naming the plan field."""
     try:
         return build()
     except ModelInputError as exc:
@@ -95,7 +114,7 @@ def atmosphere_from_plan(plan: Plan) -> Atmosphere:
     }
     if a.site_temperature_c is not None:
         fields = {**ATMOSPHERE_FIELDS, "t0_k": "atmosphere.site_temperature_c"}
-        return _checked(
+        return checked(
             lambda: Atmosphere.from_site_temperature(
                 a.site_temperature_c,  # type: ignore[arg-type]
                 plan.site.elevation_m,
@@ -104,7 +123,7 @@ def atmosphere_from_plan(plan: Plan) -> Atmosphere:
             fields,
             "atmosphere",
         )
-    return _checked(lambda: Atmosphere(t0_k=a.t0_k, **kwargs), ATMOSPHERE_FIELDS, "atmosphere")
+    return checked(lambda: Atmosphere(t0_k=a.t0_k, **kwargs), ATMOSPHERE_FIELDS, "atmosphere")
 
 
 def chute_from_parachute(parachute: Parachute, field: str) -> Chute:
@@ -119,16 +138,16 @@ def chute_from_parachute(parachute: Parachute, field: str) -> Chute:
     if way == "size":
         assert parachute.diameter_m is not None and parachute.cd is not None
         d, cd = parachute.diameter_m, parachute.cd
-        return _checked(lambda: Chute.sized(d, cd), fields, field)
+        return checked(lambda: Chute.sized(d, cd), fields, field)
     if way == "cd_area":
         area = parachute.cd_area_m2
-        return _checked(lambda: Chute("drag_area", float(area or 0.0)), fields, field)
+        return checked(lambda: Chute("drag_area", float(area or 0.0)), fields, field)
     if way == "rate":
         rate = float(parachute.descent_rate_ms or 0.0)
-        return _checked(lambda: Chute("rate", rate), fields, field)
+        return checked(lambda: Chute("rate", rate), fields, field)
     sl_rate = float(parachute.sea_level_descent_rate_ms or 0.0)
     sl_fields = {**fields, "descent_rate_ms": f"{field}.sea_level_descent_rate_ms"}
-    return _checked(lambda: Chute("sea_level_rate", sl_rate), sl_fields, field)
+    return checked(lambda: Chute("sea_level_rate", sl_rate), sl_fields, field)
 
 
 def descent_body_from_plan(plan: Plan) -> DescentBody:
@@ -136,7 +155,7 @@ def descent_body_from_plan(plan: Plan) -> DescentBody:
     r = plan.rocket
     drogue = chute_from_parachute(r.drogue, "rocket.drogue") if r.drogue else None
     main = chute_from_parachute(r.main, "rocket.main") if r.main else None
-    return _checked(
+    return checked(
         lambda: DescentBody(
             mass_kg=r.dry_mass_kg,
             body_diameter_m=r.body_diameter_m,
@@ -157,7 +176,7 @@ def wind_profile_from_plan(plan: Plan) -> WindProfile:
         raise PlanError.single("wind", "a wind profile is needed for the drift")
     levels = _levels_si(wind, wind.levels, "wind.levels")
     extension = _extension(wind)
-    return _checked(lambda: WindProfile.from_levels(levels, extension), {}, "wind.levels")
+    return checked(lambda: WindProfile.from_levels(levels, extension), {}, "wind.levels")
 
 
 def member_profiles_from_plan(plan: Plan) -> tuple[list[WindProfile], list[float] | None]:
@@ -172,7 +191,7 @@ def member_profiles_from_plan(plan: Plan) -> tuple[list[WindProfile], list[float
         where = f"wind.members.{i}.levels"
         levels = _levels_si(wind, member.levels, where)
         profiles.append(
-            _checked(lambda lv=levels: WindProfile.from_levels(lv, extension), {}, where)  # type: ignore[misc]
+            checked(lambda lv=levels: WindProfile.from_levels(lv, extension), {}, where)  # type: ignore[misc]
         )
     weights = [m.weight for m in wind.members]
     if all(w is None for w in weights):
@@ -218,7 +237,7 @@ def _extension(wind: Wind) -> WindExtension:
     if wind.extension is None:
         return WindExtension()
     e = wind.extension
-    return _checked(
+    return checked(
         lambda: WindExtension(
             enabled=e.enabled,
             peak_altitude_m_amsl=e.peak_altitude_m,
@@ -246,7 +265,7 @@ def flight_from_plan(plan: Plan) -> DescentFlight:
     """Apogee, main deployment (None without a main) and the sub-apogee offset."""
     f = plan.flight
     deploy = f.main_deploy_m_agl if plan.rocket.main is not None else None
-    return _checked(
+    return checked(
         lambda: DescentFlight(
             site_elevation_m=plan.site.elevation_m,
             apogee_m_agl=apogee_of(plan),
@@ -257,3 +276,31 @@ def flight_from_plan(plan: Plan) -> DescentFlight:
         FLIGHT_FIELDS,
         "flight",
     )
+
+
+def k_residual(plan: Plan) -> float:
+    """The residual factor of the randomness sigmas with members (plan's or the default)."""
+    given = plan.simulation.k_residual
+    return DEFAULT_K_RESIDUAL if given is None else given
+
+
+def error_model_from_plan(plan: Plan) -> ErrorModel:
+    """The plan's ``simulation`` error model (kind, correlation length, k factors)."""
+    s = plan.simulation
+    return checked(
+        lambda: ErrorModel(
+            kind=s.error_model,
+            correlation_length_m=s.correlation_length_m,
+            k_random=s.k_random,
+            k_variability=s.k_variability,
+        ),
+        SIMULATION_FIELDS,
+        "simulation",
+    )
+
+
+def run_error_model(plan: Plan, errors: ErrorModel) -> ErrorModel:
+    """The error model the samples are drawn with: with members, k_random x k_residual."""
+    if plan.wind is None or plan.wind.members is None:
+        return errors
+    return replace(errors, k_random=errors.k_random * k_residual(plan))

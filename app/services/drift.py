@@ -19,7 +19,7 @@ Physics input errors (ModelInputError) come back as PlanError naming the plan fi
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 import numpy as np
 import numpy.typing as npt
@@ -27,7 +27,6 @@ import numpy.typing as npt
 from app.physics.drift import (
     DriftResult,
     DriftSamples,
-    ErrorModel,
     bearing_deg,
     mean_path,
     member_winds,
@@ -50,33 +49,26 @@ from app.schemas.drift import (
 from app.schemas.plan import Plan
 from app.services import flight as flight_service
 from app.services.convert import (
-    FLIGHT_FIELDS,
+    SIMULATION_FIELDS,
     atmosphere_from_plan,
     descent_body_from_plan,
+    error_model_from_plan,
     flight_from_plan,
     member_profiles_from_plan,
     plan_error,
+    run_error_model,
     wind_profile_from_plan,
 )
 from app.services.drift_answer import (
     build_answer,
     failure_mode_out,
     flight_out,
-    k_residual,
     landing_out,
     layer_means,
 )
 from app.services.flight import MotorLookup, WholeFlightRun
 
 FloatArray = npt.NDArray[np.float64]
-SIMULATION_FIELDS = {
-    "kind": "simulation.error_model",
-    "correlation_length_m": "simulation.correlation_length_m",
-    "k_random": "simulation.k_random",
-    "k_variability": "simulation.k_variability",
-    "samples": "simulation.samples",
-    **FLIGHT_FIELDS,
-}
 
 
 @dataclass(frozen=True)
@@ -90,26 +82,6 @@ class DriftRun:
     answer: DriftAnswer
     whole: WholeFlightRun | None = None
     members: MemberStats | None = None
-
-
-def error_model_from_plan(plan: Plan) -> ErrorModel:
-    s = plan.simulation
-    try:
-        return ErrorModel(
-            kind=s.error_model,
-            correlation_length_m=s.correlation_length_m,
-            k_random=s.k_random,
-            k_variability=s.k_variability,
-        )
-    except ModelInputError as exc:
-        raise plan_error(exc, SIMULATION_FIELDS, "simulation") from exc
-
-
-def run_error_model(plan: Plan, errors: ErrorModel) -> ErrorModel:
-    """The error model the samples are drawn with: with members, k_random x k_residual."""
-    if plan.wind is None or plan.wind.members is None:
-        return errors
-    return replace(errors, k_random=errors.k_random * k_residual(plan))
 
 
 def simulate(plan: Plan, motors: MotorLookup | None = None) -> DriftRun:

@@ -52,6 +52,7 @@ from app.schemas.drift import (
     WindUsed,
 )
 from app.schemas.plan import Plan
+from app.services.convert import k_residual
 from app.services.flight import WholeFlightRun
 from app.units import ALTITUDE_TO_M, FT
 
@@ -66,16 +67,6 @@ _WIND_USED = TypeAdapter(list[WindUsed])
 POINT_DECIMALS = 2
 # The nominal ascent track in the answer: at most this many points (for the plot).
 TRACK_POINTS = 400
-
-# With wind.members the randomness sigmas are this times the paper's (times k_random): the
-# residual small-scale errors around a member (docs/ensembles.md, "Residual errors").
-DEFAULT_K_RESIDUAL = 0.75
-
-
-def k_residual(plan: Plan) -> float:
-    """The residual factor of the randomness sigmas with members (plan's or the default)."""
-    given = plan.simulation.k_residual
-    return DEFAULT_K_RESIDUAL if given is None else given
 
 
 def layer_means(

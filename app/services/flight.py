@@ -15,7 +15,6 @@ The whole flight runs only for a plan with a motor and ``flight.ascent_model`` o
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -42,13 +41,13 @@ from app.schemas.plan import FailureModes, Plan
 from app.services.convert import (
     atmosphere_from_plan,
     descent_body_from_plan,
+    error_model_from_plan,
     member_profiles_from_plan,
     plan_error,
+    run_error_model,
     wind_profile_from_plan,
 )
-
-# The same alias as app.services.ballistic.MotorLookup (that module imports this one).
-MotorLookup = Callable[[str], str | None]
+from app.services.motor import MotorLookup, load_motor
 
 DEFAULT_MARGIN_CAL = 2.0
 # Without a CG, the burnout CG is taken this far back along the rocket (a typical stable
@@ -310,20 +309,13 @@ def probabilities_of(plan: Plan) -> dict[Mode, float]:
     }
 
 
-def _motor(plan: Plan, motors: MotorLookup | None) -> EngMotor:
-    # app.services.ballistic imports this module (for with_flown_apogee): import it here.
-    from app.services.ballistic import load_motor
-
-    return load_motor(plan, motors)
-
-
 def _fly_error(exc: ModelInputError) -> PlanError:
     return plan_error(exc, FIELDS, "plan")
 
 
 def flown_apogee_m_agl(plan: Plan, motors: MotorLookup | None = None) -> float:
     """The nominal flight's apogee (zero dispersion, the mean wind; still air without one)."""
-    s = setup(plan, _motor(plan, motors))
+    s = setup(plan, load_motor(plan, motors))
     profile = wind_profile_from_plan(plan) if plan.wind is not None else None
     try:
         ascent = fly_nominal(
@@ -381,11 +373,9 @@ def _dispersion_warnings(plan: Plan, given: PlanDispersion) -> list[str]:
 
 def run(plan: Plan, motors: MotorLookup | None = None) -> WholeFlightRun:
     """Every sample's whole flight of ``plan`` (which must fly an ascent and have a wind)."""
-    s = setup(plan, _motor(plan, motors))
+    s = setup(plan, load_motor(plan, motors))
     profile = wind_profile_from_plan(plan)
     body = descent_body_from_plan(plan)
-    from app.services.drift import error_model_from_plan, run_error_model
-
     # With ensemble members the randomness sigmas are the residual ones (docs/ensembles.md).
     plan_errors = error_model_from_plan(plan)
     errors = run_error_model(plan, plan_errors)

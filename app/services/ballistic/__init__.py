@@ -23,9 +23,7 @@ from app.services.ballistic.azimuths import (
 from app.services.ballistic.common import (
     DEFAULT_ANGLES_DEG,
     PHYSICS_FIELDS,
-    MotorLookup,
     launch_angle_given,
-    load_motor,
     method_of,
     motor_figures,
 )
@@ -46,6 +44,7 @@ from app.services.ballistic.paper import (
 )
 from app.services.convert import plan_error
 from app.services.flight import with_flown_apogee
+from app.services.motor import MotorLookup, load_motor
 
 __all__ = [
     "ADVISED_THRUST_TO_WEIGHT",

@@ -1,21 +1,18 @@
-"""What the paper and the numeric ballistic services share: the motor, the curve's angles,
-the physics argument -> plan field table and the safety-code checks."""
+"""What the paper and the numeric ballistic services share: the motor's figures, the curve's
+angles, the physics argument -> plan field table and the safety-code checks (the motor itself
+is app.services.motor)."""
 
 from __future__ import annotations
 
-from collections.abc import Callable
-
 import numpy as np
 
-from app.errors import PlanError
-from app.formats.eng import EngError, EngMotor, parse_eng, pick_motor
+from app.formats.eng import EngMotor
 from app.physics import ballistic as bal
 from app.physics.trajectory import TrajectoryResult
 from app.schemas.ballistic import MotorFigures, SafetyCode
 from app.schemas.plan import Plan
 from app.services.convert import apogee_of
 
-MotorLookup = Callable[[str], str | None]
 DEFAULT_ANGLES_DEG = tuple(float(a) for a in range(61))
 
 PHYSICS_FIELDS = {
@@ -57,32 +54,6 @@ def method_of(plan: Plan) -> str:
     if plan.ballistic is not None and plan.ballistic.method is not None:
         return plan.ballistic.method
     return "numeric" if plan.motor is not None else "paper"
-
-
-def load_motor(plan: Plan, motors: MotorLookup | None) -> EngMotor:
-    """The plan's motor from its .eng text or an uploaded motor's id."""
-    block = plan.motor
-    if block is None:
-        raise PlanError.single("motor", "the numeric method needs a motor block (RASP .eng)")
-    if block.eng is not None:
-        text, field = block.eng, "motor.eng"
-    else:
-        if motors is None:
-            raise PlanError.single(
-                "motor.motor_id", "no motor store here: give the motor as motor.eng text"
-            )
-        found = motors(block.motor_id or "")
-        if found is None:
-            raise PlanError.single("motor.motor_id", f"no uploaded motor {block.motor_id!r}")
-        text, field = found, "motor.motor_id"
-    try:
-        parsed = parse_eng(text)
-    except EngError as exc:
-        raise PlanError.single(field, str(exc)) from exc
-    try:
-        return pick_motor(parsed, block.designation)
-    except LookupError as exc:
-        raise PlanError.single("motor.designation", str(exc)) from exc
 
 
 def motor_figures(motor: EngMotor) -> MotorFigures:

@@ -30,14 +30,13 @@ from app.schemas.ballistic import BallisticAnswer, ImpactPoint, PaperEstimate, R
 from app.schemas.plan import Plan
 from app.services.ballistic.azimuths import AZIMUTH_STEP_DEG, REFINE_ANGLES, azimuth_limits
 from app.services.ballistic.common import (
-    MotorLookup,
     curve_angles,
     index_of,
-    load_motor,
     motor_figures,
     safety_codes,
 )
 from app.services.convert import apogee_of, atmosphere_from_plan, wind_profile_from_plan
+from app.services.motor import MotorLookup, load_motor
 from app.units import FT
 
 MIN_THRUST_TO_WEIGHT = 1.0
