@@ -145,8 +145,8 @@ class RerunOut(BaseModel):
     )
     model_version: str = Field(description="the same, of this re-run")
     changed: list[str] = Field(
-        description="what differs between the two (the model, numpy, scipy, shapely, pyproj), "
-        "one line each: the reason an answer that is not identical may differ"
+        description="what differs between the two (the model, numpy, scipy, shapely, pyproj, "
+        "metar), one line each: the reason an answer that is not identical may differ"
     )
 
 

@@ -106,8 +106,8 @@ def assessment_input(saved_plan: dict[str, Any], day: AssessmentIn) -> Plan:
 
 
 # The libraries whose numbers are in an answer (random draws, quadrature, geometry,
-# projection): a new version of one can change an answer's last digits.
-RUNTIME_PACKAGES = ("numpy", "scipy", "shapely", "pyproj")
+# projection, the METAR reports' sky): a new version of one can change an answer.
+RUNTIME_PACKAGES = ("numpy", "scipy", "shapely", "pyproj", "metar")
 
 
 def model_stamp() -> str:

@@ -45,7 +45,7 @@ def test_assessment_uses_the_day_wind_and_keeps_what_reruns_it(
     assert assessment["plan_id"] == plan_id
     stamp = assessment["model_version"].split()
     assert stamp[0] == MODEL_VERSION
-    assert [t.split("/")[0] for t in stamp[1:]] == ["numpy", "scipy", "shapely", "pyproj"]
+    assert [t.split("/")[0] for t in stamp[1:]] == ["numpy", "scipy", "shapely", "pyproj", "metar"]
     assert assessment["seed"] == small_plan["simulation"]["seed"]
     assert assessment["wind_source"] == "test F214 of the day"
     assert assessment["valid_from"] == "2026-06-13T06:00:00Z"
@@ -95,7 +95,7 @@ def test_a_rerun_says_which_version_changed(
         rerun = app_client.get(f"/api/v1/assessments/{old.id}/rerun").json()
         assert rerun["identical"] is True and rerun["stored_model_version"] == stamp
         assert all(any(s in line for line in rerun["changed"]) for s in says), rerun
-        assert len(rerun["changed"]) == (1 if stamp == older else 5)
+        assert len(rerun["changed"]) == (1 if stamp == older else 6)
 
 
 def test_a_changed_seed_would_be_noticed(
