@@ -37,6 +37,7 @@ from datetime import UTC, datetime, timedelta
 from metar import Metar as _metar
 
 from app.errors import FieldError, PlanError
+from app.physics.sky import SkyState
 from app.units import FT, KT, STATUTE_MILE
 
 KT_MS = KT
@@ -54,15 +55,9 @@ _TAF_ONLY_RE = re.compile(r"^(NSW|T[XN]M?\d\d/\d{4}Z|WS\d{3}/\d{5}KT|QNH\d{4}INS
 
 
 @dataclass(frozen=True)
-class SkyReading:
+class SkyReading(SkyState):
     """The sky of one report or forecast period, SI, heights above the station (AGL)."""
 
-    cloud_cover_tenths: float | None
-    cloud_base_m: float | None
-    clear_below_m: float | None
-    visibility_m: float | None
-    surface_wind_ms: float | None
-    gust_ms: float | None
     wind_direction_deg: float | None
     time: datetime | None
     station: str | None

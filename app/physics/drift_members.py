@@ -13,7 +13,7 @@ import numpy as np
 import numpy.typing as npt
 
 from app.physics.errors import ModelInputError
-from app.physics.wind import WindProfile
+from app.physics.wind import AirMotion, WindProfile
 
 FloatArray = npt.NDArray[np.float64]
 IndexArray = npt.NDArray[np.int16]
@@ -25,7 +25,7 @@ DRAW_BLOCK = 1 << 20  # member draws per block
 
 
 @dataclass(frozen=True)
-class MemberWinds:
+class MemberWinds(AirMotion):
     """Each member's mean wind at a set of altitudes, with the members' weights.
 
     ``speed_ms`` and ``direction_from_deg`` are (members, nodes); ``weights`` (members,)
@@ -40,16 +40,6 @@ class MemberWinds:
     @property
     def count(self) -> int:
         return int(self.weights.size)
-
-    @property
-    def east_ms(self) -> FloatArray:
-        result: FloatArray = -self.speed_ms * np.sin(np.radians(self.direction_from_deg))
-        return result
-
-    @property
-    def north_ms(self) -> FloatArray:
-        result: FloatArray = -self.speed_ms * np.cos(np.radians(self.direction_from_deg))
-        return result
 
 
 def member_weights(weights: npt.ArrayLike | None, count: int) -> FloatArray:

@@ -290,8 +290,10 @@ def window_findings(
 
 
 @dataclass(frozen=True)
-class Sky:
-    """The sky at the launch, SI, heights above the site; ``origin`` says source and time."""
+class SkyState:
+    """What the sky rules read, SI, heights above the ground (None: not reported): the
+    cover, the cloud base, the height known clear, the visibility, the surface wind and its
+    gusts. :class:`Sky` adds where it came from; app.formats.metar's SkyReading is one too."""
 
     cloud_cover_tenths: float | None
     cloud_base_m: float | None
@@ -299,6 +301,12 @@ class Sky:
     visibility_m: float | None
     surface_wind_ms: float | None
     gust_ms: float | None
+
+
+@dataclass(frozen=True)
+class Sky(SkyState):
+    """The sky at the launch, SI, heights above the site; ``origin`` says source and time."""
+
     origin: str
 
 

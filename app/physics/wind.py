@@ -99,8 +99,27 @@ class WindExtension:
             raise ModelInputError("peak_speed_ms", "must be a finite number >= 0")
 
 
+class AirMotion:
+    """The air's motion of winds given by speed and direction FROM (arrays of one shape):
+    ``east_ms`` / ``north_ms`` point toward ``direction + 180``."""
+
+    speed_ms: FloatArray
+    direction_from_deg: FloatArray
+
+    @property
+    def east_ms(self) -> FloatArray:
+        """East component of the air's motion (the wind blows FROM the direction)."""
+        result: FloatArray = -self.speed_ms * np.sin(np.radians(self.direction_from_deg))
+        return result
+
+    @property
+    def north_ms(self) -> FloatArray:
+        result: FloatArray = -self.speed_ms * np.cos(np.radians(self.direction_from_deg))
+        return result
+
+
 @dataclass(frozen=True)
-class WindAt:
+class WindAt(AirMotion):
     """The interpolated wind at a set of altitudes (arrays of one shape).
 
     ``held``: the value is a held one (below the lowest level, or above the top with no
@@ -116,17 +135,6 @@ class WindAt:
     held: BoolArray
     extended: BoolArray
     sigma_speed_ms: FloatArray
-
-    @property
-    def east_ms(self) -> FloatArray:
-        """East component of the air's motion (the wind blows FROM the direction)."""
-        result: FloatArray = -self.speed_ms * np.sin(np.radians(self.direction_from_deg))
-        return result
-
-    @property
-    def north_ms(self) -> FloatArray:
-        result: FloatArray = -self.speed_ms * np.cos(np.radians(self.direction_from_deg))
-        return result
 
 
 @dataclass(frozen=True)

@@ -21,7 +21,7 @@ Members (docs/ensembles.md):
   (``models=ecmwf_ifs025,gfs_seamless``); the answer suffixes every hourly variable with
   ``_<model>`` (``wind_speed_850hPa_gfs_seamless``). Each hour's Wind has the first model
   with data as its levels and every model as a member (label and group = the model);
-- ``fetch_ensemble_day(..., ensemble=...)`` asks the ensemble API
+- ``fetch_day(..., ensemble=...)`` (or ``fetch_ensemble_day``) asks the ensemble API
   (``settings.ensemble_url``, https://ensemble-api.open-meteo.com/v1/ensemble) for one
   ensemble model (``gfs05`` = NCEP GEFS 0.5 deg, control + 30 members; ``ecmwf_ifs025`` =
   ECMWF IFS 0.25 deg, control + 50) on its pressure levels (1000 to 50 hPa); the control
@@ -39,14 +39,14 @@ import re
 from collections.abc import Sequence
 from dataclasses import dataclass
 from datetime import UTC, date, datetime, timedelta
-from typing import Any
+from typing import Any, NotRequired, TypedDict, Unpack
 
 import httpx
 
 from app.errors import PlanError, ServiceUnavailable
 from app.formats.wind_common import RawLevel, build_wind, member_levels
 from app.schemas.plan import MAX_WIND_MEMBERS, Wind
-from app.services.openmeteo import MANUAL_PATHS, get_json
+from app.services.openmeteo import MANUAL_PATHS, day_query, get_json
 
 PRESSURE_LEVELS_HPA: tuple[int, ...] = (
     1000, 975, 950, 925, 900, 850, 800, 700, 600, 500, 400, 300, 250, 200, 150, 100, 70, 50, 30
@@ -58,6 +58,16 @@ ENSEMBLE_LEVELS_HPA: tuple[int, ...] = (
 )  # fmt: skip
 MAX_MODELS = 8
 MODEL_NAME = re.compile(r"^[a-z][a-z0-9_]{1,63}$")
+
+
+class DayOptions(TypedDict):
+    """The keyword options of :func:`fetch_day` that :func:`fetch_ensemble_day` passes on."""
+
+    base_url: str
+    timeout_s: NotRequired[float]
+    top_m_amsl: NotRequired[float | None]
+    elevation_m: NotRequired[float | None]
+    transport: NotRequired[httpx.BaseTransport | None]
 
 
 @dataclass(frozen=True)
@@ -110,15 +120,7 @@ def hourly_variables(levels: list[int]) -> list[str]:
 def query(
     lat: float, lon: float, day: date, levels: list[int], elevation_m: float | None = None
 ) -> dict[str, str]:
-    params = {
-        "latitude": f"{lat:.5f}",
-        "longitude": f"{lon:.5f}",
-        "hourly": ",".join(hourly_variables(levels)),
-        "wind_speed_unit": "ms",
-        "timezone": "UTC",
-        "start_date": day.isoformat(),
-        "end_date": day.isoformat(),
-    }
+    params = day_query(lat, lon, day, hourly_variables(levels))
     if elevation_m is not None:
         params["elevation"] = f"{elevation_m:.1f}"
     return params
@@ -135,12 +137,23 @@ def fetch_day(
     elevation_m: float | None = None,
     transport: httpx.BaseTransport | None = None,
     models: Sequence[str] | None = None,
+    ensemble: str | None = None,
 ) -> list[ForecastHour]:
     """Every forecast hour of ``day`` (UTC) at (lat, lon) as a Wind, oldest first.
 
     ``models``: several forecast models in one request, each a member of every hour's
-    Wind (module docstring)."""
+    Wind; ``ensemble``: ``base_url`` is the ensemble API and the hours are its control and
+    members (module docstring). Not both."""
     _check_position(lat, lon)
+    if ensemble is not None:
+        if models is not None:
+            raise PlanError.single("ensemble", "give models or an ensemble, not both")
+        _, chosen = ensemble_of(ensemble)
+        levels = levels_for(top_m_amsl, ENSEMBLE_LEVELS_HPA)
+        params = query(lat, lon, day, levels, elevation_m)
+        params["models"] = chosen.api_model
+        data = get_json(base_url, params, timeout_s, transport, what="ensemble forecast")
+        return parse_ensemble_response(data, day, lat=lat, lon=lon, levels=levels, ensemble=chosen)
     levels = levels_for(top_m_amsl)
     params = query(lat, lon, day, levels, elevation_m)
     if models is not None:
@@ -180,26 +193,12 @@ def ensemble_of(name: str) -> tuple[str, Ensemble]:
 
 
 def fetch_ensemble_day(
-    lat: float,
-    lon: float,
-    day: date,
-    ensemble: str,
-    *,
-    base_url: str,
-    timeout_s: float = 10.0,
-    top_m_amsl: float | None = None,
-    elevation_m: float | None = None,
-    transport: httpx.BaseTransport | None = None,
+    lat: float, lon: float, day: date, ensemble: str, **options: Unpack[DayOptions]
 ) -> list[ForecastHour]:
-    """Every hour of ``day`` (UTC) from the ensemble API: the control as the levels and
-    the control and each member as the Wind's members."""
-    _check_position(lat, lon)
-    _, chosen = ensemble_of(ensemble)
-    levels = levels_for(top_m_amsl, ENSEMBLE_LEVELS_HPA)
-    params = query(lat, lon, day, levels, elevation_m)
-    params["models"] = chosen.api_model
-    data = get_json(base_url, params, timeout_s, transport, what="ensemble forecast")
-    return parse_ensemble_response(data, day, lat=lat, lon=lon, levels=levels, ensemble=chosen)
+    """Every hour of ``day`` (UTC) from the ensemble API at ``base_url``: the control as the
+    levels and the control and each member as the Wind's members (``fetch_day`` with
+    ``ensemble``)."""
+    return fetch_day(lat, lon, day, ensemble=ensemble, **options)
 
 
 def _check_position(lat: float, lon: float) -> None:

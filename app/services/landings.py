@@ -9,6 +9,8 @@ from a descent track app/services/descent_wind.py.
 
 from __future__ import annotations
 
+from typing import Any
+
 from app.errors import NotFound, PlanError
 from app.formats import tracks
 from app.physics.projection import SiteProjection
@@ -51,6 +53,34 @@ def _place(
     return east_m, north_m, float(la), float(lo)
 
 
+def _new_row(
+    assessment_id: str,
+    place: tuple[float, float, float | None, float | None],
+    landed_at: str | None,
+    source: str,
+    note: str,
+    supersedes: str | None,
+    file: dict[str, Any] | None = None,
+) -> LandingRow:
+    """A landing to append (the store gives its id and time): ``place`` is :func:`_place`'s
+    east, north, lat, lon."""
+    east, north, lat, lon = place
+    return LandingRow(
+        id="",
+        assessment_id=assessment_id,
+        east_m=east,
+        north_m=north,
+        lat=lat,
+        lon=lon,
+        landed_at=landed_at,
+        source=source,
+        note=note,
+        file=file,
+        supersedes=supersedes,
+        recorded_at="",
+    )
+
+
 def _add(store: Store, row: LandingRow) -> LandingRow:
     try:
         return store.add_landing(row)
@@ -70,21 +100,8 @@ def require_assessment(store: Store, assessment_id: str) -> AssessmentRow:
 def record_landing(store: Store, assessment_id: str, body: LandingIn) -> LandingOut:
     """Append a landing given by position (POST .../landing)."""
     assessment = require_assessment(store, assessment_id)
-    east, north, lat, lon = _place(assessment, body.lat, body.lon, body.east_m, body.north_m, "lat")
-    row = LandingRow(
-        id="",
-        assessment_id=assessment_id,
-        east_m=east,
-        north_m=north,
-        lat=lat,
-        lon=lon,
-        landed_at=iso(body.time),
-        source=body.source,
-        note=body.note,
-        file=None,
-        supersedes=body.supersedes,
-        recorded_at="",
-    )
+    place = _place(assessment, body.lat, body.lon, body.east_m, body.north_m, "lat")
+    row = _new_row(assessment_id, place, iso(body.time), body.source, body.note, body.supersedes)
     return landing_out(_add(store, row), assessment)
 
 
@@ -104,28 +121,16 @@ def record_landing_file(
     track = tracks.read_track(text, filename)
     found = tracks.landing_fix(track)
     fix = found.fix
-    east, north, lat, lon = _place(assessment, fix.lat_deg, fix.lon_deg, None, None, "file")
-    row = LandingRow(
-        id="",
-        assessment_id=assessment_id,
-        east_m=east,
-        north_m=north,
-        lat=lat,
-        lon=lon,
-        landed_at=iso(fix.when),
-        source=source,
-        note=note,
-        file={
-            "name": filename,
-            "format": track.format,
-            "fix": found.how,
-            "alt_m": fix.alt_m,
-            "fixes": len(track.fixes),
-            "notes": list(track.notes),
-        },
-        supersedes=supersedes,
-        recorded_at="",
-    )
+    place = _place(assessment, fix.lat_deg, fix.lon_deg, None, None, "file")
+    file = {
+        "name": filename,
+        "format": track.format,
+        "fix": found.how,
+        "alt_m": fix.alt_m,
+        "fixes": len(track.fixes),
+        "notes": list(track.notes),
+    }
+    row = _new_row(assessment_id, place, iso(fix.when), source, note, supersedes, file)
     return landing_out(_add(store, row), assessment)
 
 

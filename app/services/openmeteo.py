@@ -6,6 +6,8 @@ app/services/forecast.py (issue 17: modules under 500 lines)."""
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+from datetime import date
 from typing import Any
 from urllib.parse import urlsplit
 
@@ -14,6 +16,20 @@ import httpx
 from app.errors import PlanError, ServiceUnavailable
 
 MANUAL_PATHS = "the manual paths (F214 text, winds aloft, sounding or CSV upload) still work"
+
+
+def day_query(lat: float, lon: float, day: date, hourly: Sequence[str]) -> dict[str, str]:
+    """The query of one UTC day's ``hourly`` variables at (lat, lon), speeds in m/s (the
+    wind forecast, its ensembles and the sky ask the same way)."""
+    return {
+        "latitude": f"{lat:.5f}",
+        "longitude": f"{lon:.5f}",
+        "hourly": ",".join(hourly),
+        "wind_speed_unit": "ms",
+        "timezone": "UTC",
+        "start_date": day.isoformat(),
+        "end_date": day.isoformat(),
+    }
 
 
 def get_json(

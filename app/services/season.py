@@ -23,7 +23,7 @@ from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass
 from datetime import UTC, datetime
-from typing import Any
+from typing import Any, TypedDict, Unpack
 
 import numpy as np
 
@@ -155,30 +155,56 @@ def inputs_digest(plan: Plan, hours: Sequence[ArchiveHour]) -> dict[str, str]:
     }
 
 
-def run_serial(
-    plan: Plan,
-    hours: Sequence[ArchiveHour],
-    *,
-    sampling: Sampling = Sampling(),
-    timezone: str | None = None,
-    bad_lines: Sequence[BadLine] = (),
-    chunk_hours: int = DEFAULT_CHUNK_HOURS,
-    progress: Progress | None = None,
-    motors: MotorLookup | None = None,
-) -> dict[str, Any]:
-    """The season in this process (the reference the Dask runs must equal)."""
-    plan = with_motor_text(plan, motors)
+class RunOptions(TypedDict, total=False):
+    """The options :func:`run_serial` and :func:`run_dask` share (all optional): which hours
+    (``sampling``, default all), the ``timezone`` of the month x hour table (default UTC), the
+    archive's ``bad_lines`` (said in the answer), ``chunk_hours`` (hours a task, default
+    :data:`DEFAULT_CHUNK_HOURS`), ``progress`` (called as chunks finish) and ``motors`` (an
+    uploaded motor's .eng text by id)."""
+
+    sampling: Sampling
+    timezone: str | None
+    bad_lines: Sequence[BadLine]
+    chunk_hours: int
+    progress: Progress | None
+    motors: MotorLookup | None
+
+
+@dataclass(frozen=True)
+class _Prepared:
+    """A season run's plan (with the motor's text), chosen hours and answer header."""
+
+    plan: Plan
+    chosen: list[ArchiveHour]
+    meta: dict[str, Any]
+    chunks: list[list[HourIn]]
+    progress: Progress | None
+
+
+def _prepare(plan: Plan, hours: Sequence[ArchiveHour], options: RunOptions) -> _Prepared:
+    sampling = options.get("sampling", Sampling())
+    timezone = options.get("timezone")
+    plan = with_motor_text(plan, options.get("motors"))
     timezone_of(timezone)
     chosen = select(hours, plan, sampling)
-    meta = _meta(plan, hours, chosen, sampling, timezone, bad_lines)
+    meta = _meta(plan, hours, chosen, sampling, timezone, options.get("bad_lines", ()))
+    parts = chunks(chosen, options.get("chunk_hours", DEFAULT_CHUNK_HOURS))
+    return _Prepared(plan, chosen, meta, parts, options.get("progress"))
+
+
+def run_serial(
+    plan: Plan, hours: Sequence[ArchiveHour], **options: Unpack[RunOptions]
+) -> dict[str, Any]:
+    """The season in this process (the reference the Dask runs must equal)."""
+    run = _prepare(plan, hours, options)
     parts: list[list[dict[str, Any]]] = []
     started, done = time.monotonic(), 0
-    for chunk in chunks(chosen, chunk_hours):
-        parts.append(assess_chunk(plan, chunk))
+    for chunk in run.chunks:
+        parts.append(assess_chunk(run.plan, chunk))
         done += len(chunk)
-        if progress is not None:
-            progress(done, len(chosen), _eta(started, done, len(chosen)))
-    return summarise(meta, parts)
+        if run.progress is not None:
+            run.progress(done, len(run.chosen), _eta(started, done, len(run.chosen)))
+    return summarise(run.meta, parts)
 
 
 def run_dask(
@@ -186,14 +212,9 @@ def run_dask(
     plan: Plan,
     hours: Sequence[ArchiveHour],
     *,
-    sampling: Sampling = Sampling(),
-    timezone: str | None = None,
-    bad_lines: Sequence[BadLine] = (),
-    chunk_hours: int = DEFAULT_CHUNK_HOURS,
-    progress: Progress | None = None,
     should_stop: Callable[[], bool] | None = None,
-    motors: MotorLookup | None = None,
     retries: int = 2,
+    **options: Unpack[RunOptions],
 ) -> dict[str, Any]:
     """The season on a ``distributed.Client``: one task per chunk of hours, then one task
     on a worker that reduces them (Dask schedules, moves the data and retries a task whose
@@ -202,11 +223,8 @@ def run_dask(
     """
     from distributed import as_completed
 
-    plan = with_motor_text(plan, motors)
-    timezone_of(timezone)
-    chosen = select(hours, plan, sampling)
-    meta = _meta(plan, hours, chosen, sampling, timezone, bad_lines)
-    parts = chunks(chosen, chunk_hours)
+    run = _prepare(plan, hours, options)
+    plan, chosen, meta, parts, progress = run.plan, run.chosen, run.meta, run.chunks, run.progress
     tag = hashlib.sha256(f"{time.time_ns()}-{id(parts)}".encode()).hexdigest()[:12]
     plan_future = client.scatter(plan, broadcast=False, hash=False)
     futures = client.map(

@@ -53,15 +53,7 @@ class SkyHour:
 
 
 def query(lat: float, lon: float, day: date) -> dict[str, str]:
-    return {
-        "latitude": f"{lat:.5f}",
-        "longitude": f"{lon:.5f}",
-        "hourly": ",".join(VARIABLES),
-        "wind_speed_unit": "ms",
-        "timezone": "UTC",
-        "start_date": day.isoformat(),
-        "end_date": day.isoformat(),
-    }
+    return openmeteo.day_query(lat, lon, day, VARIABLES)
 
 
 def fetch_day(

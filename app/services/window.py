@@ -107,32 +107,20 @@ def forecast_hours(
     if models is not None and ensemble is not None:
         raise PlanError.single("ensemble", "give models or an ensemble, not both")
     top = plan.site.elevation_m + apogee_of(with_flown_apogee(plan, motors)) + FORECAST_TOP_MARGIN_M
-    if ensemble is not None:
-        if ensemble_url is None:
-            raise PlanError.single("ensemble", "no ensemble service is configured")
-        fetched = forecast.fetch_ensemble_day(
-            plan.site.lat,
-            plan.site.lon,
-            day,
-            ensemble,
-            base_url=ensemble_url,
-            timeout_s=timeout_s,
-            top_m_amsl=top,
-            elevation_m=plan.site.elevation_m,
-            transport=transport,
-        )
-    else:
-        fetched = forecast.fetch_day(
-            plan.site.lat,
-            plan.site.lon,
-            day,
-            base_url=base_url,
-            timeout_s=timeout_s,
-            top_m_amsl=top,
-            elevation_m=plan.site.elevation_m,
-            transport=transport,
-            models=models,
-        )
+    if ensemble is not None and ensemble_url is None:
+        raise PlanError.single("ensemble", "no ensemble service is configured")
+    fetched = forecast.fetch_day(
+        plan.site.lat,
+        plan.site.lon,
+        day,
+        base_url=base_url if ensemble_url is None or ensemble is None else ensemble_url,
+        timeout_s=timeout_s,
+        top_m_amsl=top,
+        elevation_m=plan.site.elevation_m,
+        transport=transport,
+        models=models,
+        ensemble=ensemble,
+    )
     return [(h.time, h.wind) for h in fetched]
 
 
