@@ -16,7 +16,8 @@ Stable entry points (other services import them):
 - ``flight_from_plan(plan) -> DescentFlight``,
 - ``error_model_from_plan(plan) -> ErrorModel`` (the plan's) and ``run_error_model(plan,
   errors) -> ErrorModel`` (the one the samples are drawn with: with members, k_random x
-  ``k_residual(plan)``), shared by the drift and the whole flight,
+  ``k_residual(plan)``), and both with the members as ``sample_errors_from_plan(plan) ->
+  SampleErrors``, shared by the drift and the whole flight,
 - ``apogee_of(plan) -> float``: the given (or already flown) apogee AGL, else PlanError,
 - ``plan_error(exc, fields)``: a ModelInputError turned into a PlanError with the plan's name;
   ``checked(build, fields, default)``: ``build()`` with that translation.
@@ -25,7 +26,7 @@ Stable entry points (other services import them):
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping
-from dataclasses import replace
+from dataclasses import dataclass, replace
 from typing import TypeVar
 
 from app.errors import PlanError
@@ -297,6 +298,29 @@ def error_model_from_plan(plan: Plan) -> ErrorModel:
         SIMULATION_FIELDS,
         "simulation",
     )
+
+
+@dataclass(frozen=True)
+class SampleErrors:
+    """How a plan's samples differ from the mean path: the error model as the plan gives it
+    (``given``, what the answer reports), the one the samples are drawn with (``drawn``:
+    with members the randomness sigmas are the residual ones, docs/ensembles.md) and the
+    members' profiles and weights (None without members; weights None: equal)."""
+
+    given: ErrorModel
+    drawn: ErrorModel
+    member_profiles: list[WindProfile] | None
+    member_weights: list[float] | None
+
+
+def sample_errors_from_plan(plan: Plan) -> SampleErrors:
+    """The plan's :class:`SampleErrors` (the drift and the whole flight draw with it)."""
+    given = error_model_from_plan(plan)
+    drawn = run_error_model(plan, given)
+    if plan.wind is None or plan.wind.members is None:
+        return SampleErrors(given, drawn, None, None)
+    profiles, weights = member_profiles_from_plan(plan)
+    return SampleErrors(given, drawn, profiles, weights)
 
 
 def run_error_model(plan: Plan, errors: ErrorModel) -> ErrorModel:

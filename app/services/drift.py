@@ -52,11 +52,10 @@ from app.services.convert import (
     SIMULATION_FIELDS,
     atmosphere_from_plan,
     descent_body_from_plan,
-    error_model_from_plan,
     flight_from_plan,
     member_profiles_from_plan,
     plan_error,
-    run_error_model,
+    sample_errors_from_plan,
     wind_profile_from_plan,
 )
 from app.services.drift_answer import (
@@ -97,11 +96,8 @@ def simulate(plan: Plan, motors: MotorLookup | None = None) -> DriftRun:
     body = descent_body_from_plan(plan)
     profile = wind_profile_from_plan(plan)
     flight = flight_from_plan(plan)
-    errors = error_model_from_plan(plan)
-    run_errors = run_error_model(plan, errors)
-    members, weights = (None, None)
-    if plan.wind is not None and plan.wind.members is not None:
-        members, weights = member_profiles_from_plan(plan)
+    draws = sample_errors_from_plan(plan)
+    errors, run_errors = draws.given, draws.drawn
     rng = np.random.default_rng(plan.simulation.seed)
     try:
         result = simulate_drift(
@@ -113,8 +109,8 @@ def simulate(plan: Plan, motors: MotorLookup | None = None) -> DriftRun:
             plan.simulation.layer_m,
             plan.simulation.samples,
             rng,
-            member_profiles=members,
-            member_weights=weights,
+            member_profiles=draws.member_profiles,
+            member_weights=draws.member_weights,
         )
     except ModelInputError as exc:
         fields = {**SIMULATION_FIELDS, "weights": "wind.members", "members": "wind.members"}

@@ -40,11 +40,10 @@ from app.schemas.plan import Dispersion as PlanDispersion
 from app.schemas.plan import FailureModes, Plan
 from app.services.convert import (
     atmosphere_from_plan,
+    checked,
     descent_body_from_plan,
-    error_model_from_plan,
-    member_profiles_from_plan,
     plan_error,
-    run_error_model,
+    sample_errors_from_plan,
     wind_profile_from_plan,
 )
 from app.services.motor import MotorLookup, load_motor
@@ -143,8 +142,8 @@ def _airframe(plan: Plan) -> Airframe | None:
     g = plan.rocket.geometry
     if g is None:
         return None
-    try:
-        return Airframe(
+    return checked(
+        lambda: Airframe(
             body_diameter_m=plan.rocket.body_diameter_m,
             overall_length_m=g.overall_length_m,
             nose_shape=g.nose_shape,
@@ -155,9 +154,10 @@ def _airframe(plan: Plan) -> Airframe | None:
             fin_span_m=g.fin_span_m,
             fin_sweep_m=g.fin_sweep_m,
             fin_from_tail_m=g.fin_from_tail_m,
-        )
-    except ModelInputError as exc:
-        raise plan_error(exc, FIELDS, "rocket.geometry") from exc
+        ),
+        FIELDS,
+        "rocket.geometry",
+    )
 
 
 def setup(plan: Plan, motor: EngMotor) -> FlightSetup:
@@ -377,11 +377,7 @@ def run(plan: Plan, motors: MotorLookup | None = None) -> WholeFlightRun:
     profile = wind_profile_from_plan(plan)
     body = descent_body_from_plan(plan)
     # With ensemble members the randomness sigmas are the residual ones (docs/ensembles.md).
-    plan_errors = error_model_from_plan(plan)
-    errors = run_error_model(plan, plan_errors)
-    members, weights = (None, None)
-    if plan.wind is not None and plan.wind.members is not None:
-        members, weights = member_profiles_from_plan(plan)
+    draws = sample_errors_from_plan(plan)
     dispersion, given = dispersion_of(plan)
     deploy = plan.flight.main_deploy_m_agl if plan.rocket.main is not None else None
     r = plan.rocket
@@ -393,7 +389,7 @@ def run(plan: Plan, motors: MotorLookup | None = None) -> WholeFlightRun:
         body=body,
         main_deploy_m_agl=deploy,
         profile=profile,
-        errors=errors,
+        errors=draws.drawn,
         layer_m=plan.simulation.layer_m,
         dispersion=dispersion,
         probabilities=probabilities_of(plan),
@@ -410,8 +406,8 @@ def run(plan: Plan, motors: MotorLookup | None = None) -> WholeFlightRun:
             inputs,
             plan.simulation.samples,
             rng,
-            member_profiles=members,
-            member_weights=weights,
+            member_profiles=draws.member_profiles,
+            member_weights=draws.member_weights,
         )
     except ModelInputError as exc:
         raise _fly_error(exc) from exc
@@ -439,5 +435,5 @@ def run(plan: Plan, motors: MotorLookup | None = None) -> WholeFlightRun:
         inputs=inputs,
         warnings=tuple(warnings),
         dispersion=given.model_dump(),
-        plan_errors=plan_errors,
+        plan_errors=draws.given,
     )

@@ -223,6 +223,29 @@ def _header(data: dict[str, Any]) -> tuple[dict[str, Any], list[datetime], float
     return hourly, times, elevation
 
 
+def _surface(elevation: float) -> str:
+    return (
+        f"surface wind at {SURFACE_WIND_HEIGHT_M:g} m above the model's elevation "
+        f"{elevation:g} m; pressure levels at their geopotential height"
+    )
+
+
+def _hour_wind(
+    rows: list[RawLevel], when: datetime, where: str, count: str, notes: list[str]
+) -> Wind:
+    """One forecast hour's Wind (m AMSL, m/s), valid for the hour +/- 30 min; its source
+    says ``where``, the hour and ``count``."""
+    return build_wind(
+        rows,
+        altitude_unit="m",
+        speed_unit="ms",
+        source=f"{where}, {when:%Y-%m-%d %H:%MZ}, {count}",
+        valid_from=when - timedelta(minutes=30),
+        valid_to=when + timedelta(minutes=30),
+        notes=notes,
+    )
+
+
 def parse_response(
     data: dict[str, Any], day: date, *, lat: float, lon: float, levels: list[int]
 ) -> list[ForecastHour]:
@@ -237,21 +260,8 @@ def parse_response(
         rows = _levels_at(hourly, i, levels, surface_m)
         if not rows:
             continue
-        wind = build_wind(
-            rows,
-            altitude_unit="m",
-            speed_unit="ms",
-            source=(
-                f"Open-Meteo forecast for {lat:.4f}, {lon:.4f} ({grid}, elevation "
-                f"{elevation:g} m), {when:%Y-%m-%d %H:%MZ}, {len(rows)} levels"
-            ),
-            valid_from=when - timedelta(minutes=30),
-            valid_to=when + timedelta(minutes=30),
-            notes=[
-                f"surface wind at {SURFACE_WIND_HEIGHT_M:g} m above the model's elevation "
-                f"{elevation:g} m; pressure levels at their geopotential height"
-            ],
-        )
+        where = f"Open-Meteo forecast for {lat:.4f}, {lon:.4f} ({grid}, elevation {elevation:g} m)"
+        wind = _hour_wind(rows, when, where, f"{len(rows)} levels", [_surface(elevation)])
         hours.append(ForecastHour(when, wind))
     if not hours:
         raise PlanError.single(
@@ -360,8 +370,7 @@ def _member_hours(
             continue
         missing = [label for label, _, _ in groups if label not in {f[0] for f in found}]
         notes = [
-            f"surface wind at {SURFACE_WIND_HEIGHT_M:g} m above the model's elevation "
-            f"{elevation:g} m; pressure levels at their geopotential height",
+            _surface(elevation),
             f"{len(found)} members ({what}); the levels are {found[0][0]}'s",
         ]
         if missing:
@@ -370,18 +379,8 @@ def _member_hours(
                 + (" ..." if len(missing) > 10 else "")
             )
         control = found[0][2]
-        wind = build_wind(
-            control,
-            altitude_unit="m",
-            speed_unit="ms",
-            source=(
-                f"{what} for {lat:.4f}, {lon:.4f} ({grid}, elevation {elevation:g} m), "
-                f"{when:%Y-%m-%d %H:%MZ}, {len(found)} members"
-            ),
-            valid_from=when - timedelta(minutes=30),
-            valid_to=when + timedelta(minutes=30),
-            notes=notes,
-        )
+        where = f"{what} for {lat:.4f}, {lon:.4f} ({grid}, elevation {elevation:g} m)"
+        wind = _hour_wind(control, when, where, f"{len(found)} members", notes)
         payload = wind.model_dump()
         payload["members"] = [
             {"label": label, "group": group, "levels": member_levels(rows)}
