@@ -208,7 +208,20 @@ def _check_position(lat: float, lon: float) -> None:
         raise PlanError.single("lon", f"{lon:g} is not a longitude (-180 to 180)")
 
 
-def _header(data: dict[str, Any]) -> tuple[dict[str, Any], list[datetime], float]:
+@dataclass(frozen=True)
+class _Header:
+    """What every hour of an answer shares: the hourly block, the grid point's elevation,
+    the surface level's height (m AMSL), the place said in each source, and the indices
+    and times of the day's hours."""
+
+    hourly: dict[str, Any]
+    elevation: float
+    surface_m: float
+    where: str
+    day_hours: list[tuple[int, datetime]]
+
+
+def _header(data: dict[str, Any], day: date, lat: float, lon: float, what: str) -> _Header:
     try:
         hourly = data["hourly"]
         if not isinstance(hourly, dict):
@@ -220,7 +233,14 @@ def _header(data: dict[str, Any]) -> tuple[dict[str, Any], list[datetime], float
             f"the forecast answer lacks hourly.time or elevation ({exc!r}); {MANUAL_PATHS}"
         ) from exc
     _check_units(data.get("hourly_units", {}))
-    return hourly, times, elevation
+    grid = f"grid point {data.get('latitude', lat)}, {data.get('longitude', lon)}"
+    return _Header(
+        hourly,
+        elevation,
+        elevation + SURFACE_WIND_HEIGHT_M,
+        f"{what} for {lat:.4f}, {lon:.4f} ({grid}, elevation {elevation:g} m)",
+        [(i, when) for i, when in enumerate(times) if when.date() == day],
+    )
 
 
 def _surface(elevation: float) -> str:
@@ -250,18 +270,14 @@ def parse_response(
     data: dict[str, Any], day: date, *, lat: float, lon: float, levels: list[int]
 ) -> list[ForecastHour]:
     """Open-Meteo's JSON answer into one Wind per hour of ``day``."""
-    hourly, times, elevation = _header(data)
-    surface_m = elevation + SURFACE_WIND_HEIGHT_M
-    grid = f"grid point {data.get('latitude', lat)}, {data.get('longitude', lon)}"
+    head = _header(data, day, lat, lon, "Open-Meteo forecast")
     hours: list[ForecastHour] = []
-    for i, when in enumerate(times):
-        if when.date() != day:
-            continue
-        rows = _levels_at(hourly, i, levels, surface_m)
+    for i, when in head.day_hours:
+        rows = _levels_at(head.hourly, i, levels, head.surface_m)
         if not rows:
             continue
-        where = f"Open-Meteo forecast for {lat:.4f}, {lon:.4f} ({grid}, elevation {elevation:g} m)"
-        wind = _hour_wind(rows, when, where, f"{len(rows)} levels", [_surface(elevation)])
+        notes = [_surface(head.elevation)]
+        wind = _hour_wind(rows, when, head.where, f"{len(rows)} levels", notes)
         hours.append(ForecastHour(when, wind))
     if not hours:
         raise PlanError.single(
@@ -354,23 +370,19 @@ def _member_hours(
 ) -> list[ForecastHour]:
     """One Wind per hour of ``day``: the first member with data as the levels, every
     member with data (``(label, group, suffix)``) as a member."""
-    hourly, times, elevation = _header(data)
-    surface_m = elevation + SURFACE_WIND_HEIGHT_M
-    grid = f"grid point {data.get('latitude', lat)}, {data.get('longitude', lon)}"
+    head = _header(data, day, lat, lon, what)
     hours: list[ForecastHour] = []
-    for i, when in enumerate(times):
-        if when.date() != day:
-            continue
+    for i, when in head.day_hours:
         found = [
             (label, group, rows)
             for label, group, suffix in groups
-            if (rows := _levels_at(hourly, i, levels, surface_m, suffix))
+            if (rows := _levels_at(head.hourly, i, levels, head.surface_m, suffix))
         ]
         if not found:
             continue
         missing = [label for label, _, _ in groups if label not in {f[0] for f in found}]
         notes = [
-            _surface(elevation),
+            _surface(head.elevation),
             f"{len(found)} members ({what}); the levels are {found[0][0]}'s",
         ]
         if missing:
@@ -379,8 +391,7 @@ def _member_hours(
                 + (" ..." if len(missing) > 10 else "")
             )
         control = found[0][2]
-        where = f"{what} for {lat:.4f}, {lon:.4f} ({grid}, elevation {elevation:g} m)"
-        wind = _hour_wind(control, when, where, f"{len(found)} members", notes)
+        wind = _hour_wind(control, when, head.where, f"{len(found)} members", notes)
         payload = wind.model_dump()
         payload["members"] = [
             {"label": label, "group": group, "levels": member_levels(rows)}
