@@ -70,6 +70,11 @@ class Track:
     notes: tuple[str, ...] = field(default_factory=tuple)
 
 
+def _counted(*counts: tuple[int, str]) -> list[str]:
+    """``"<n> <what>"`` for each count above zero, in order: what a reader dropped."""
+    return [f"{n} {what}" for n, what in counts if n]
+
+
 def _no_fix(filename: str, why: str) -> PlanError:
     return PlanError.single("file", f"{filename}: {why}")
 
@@ -238,22 +243,18 @@ def read_nmea(text: str, filename: str = "file") -> Track:
                 other += 1
         except (ValueError, IndexError):
             unreadable += 1
-    notes: list[str] = []
-    if bad_sum:
-        notes.append(f"{bad_sum} line(s) with a wrong checksum dropped")
-    if no_sum:
-        notes.append(f"{no_sum} line(s) without a checksum dropped")
-    if quality0:
-        notes.append(
-            f"{quality0} GGA line(s) with fix quality 0 (no fix) or fewer than "
-            f"{MIN_SATELLITES} satellites dropped"
-        )
-    if void:
-        notes.append(f"{void} RMC line(s) with status V (no valid fix) dropped")
-    if unreadable:
-        notes.append(f"{unreadable} line(s) that are not a readable GGA/RMC sentence dropped")
-    if other:
-        notes.append(f"{other} sentence(s) other than GGA and RMC ignored")
+    notes = _counted(
+        (bad_sum, "line(s) with a wrong checksum dropped"),
+        (no_sum, "line(s) without a checksum dropped"),
+        (
+            quality0,
+            f"GGA line(s) with fix quality 0 (no fix) or fewer than {MIN_SATELLITES} "
+            "satellites dropped",
+        ),
+        (void, "RMC line(s) with status V (no valid fix) dropped"),
+        (unreadable, "line(s) that are not a readable GGA/RMC sentence dropped"),
+        (other, "sentence(s) other than GGA and RMC ignored"),
+    )
     day = next((d for *_x, d, _la, _lo in rmc if d is not None), None)
     fixes: list[Fix] = []
     if gga:
@@ -340,12 +341,11 @@ def read_altos(text: str, filename: str = "file") -> Track:
             except (ValueError, IndexError):
                 when = None
         fixes.append(Fix(lat, lon, t, alt, line_no, when=when, state=state, height_m=height))
-    if few_sats:
-        notes.append(f"{few_sats} row(s) with fewer than {MIN_SATELLITES} satellites dropped")
-    if no_position:
-        notes.append(f"{no_position} row(s) without a position (0, 0) dropped")
-    if unreadable:
-        notes.append(f"{unreadable} row(s) that could not be read dropped")
+    notes += _counted(
+        (few_sats, f"row(s) with fewer than {MIN_SATELLITES} satellites dropped"),
+        (no_position, "row(s) without a position (0, 0) dropped"),
+        (unreadable, "row(s) that could not be read dropped"),
+    )
     if not fixes:
         raise _no_fix(filename, "no valid GPS fix in the AltOS log")
     return Track("altos", filename, tuple(fixes), (), tuple(notes))
