@@ -4,8 +4,9 @@ A job's row (app/store/jobs.py, ``jobs``) holds its inputs' digests, progress an
 page reloaded (or another browser) sees the same job. The work runs on Dask: one
 ``distributed.Client`` per server, made on the first job (``RSO_DASK_SCHEDULER``, else a
 LocalCluster of ``RSO_WORKERS`` worker processes) and closed at shutdown. A thread of the
-server drives each job: it submits the tasks, writes the progress as chunks finish and
-polls the job's cancel flag, cancelling the job's tasks on the cluster when it is set.
+server drives each job (app/web/job_threads.py): it submits the tasks, writes the progress
+as chunks finish and polls the job's cancel flag, cancelling the job's tasks on the cluster
+when it is set.
 A server that stops leaves its unfinished jobs ``failed`` at the next start (they cannot
 be resumed: the archive is not kept, only its digest).
 """
@@ -13,26 +14,27 @@ be resumed: the archive is not kept, only its digest).
 from __future__ import annotations
 
 import logging
-import threading
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from typing import Any
 
 from app.config import Settings
-from app.errors import PlanError
 from app.formats.archive import ArchiveHour, BadLine
 from app.schemas.plan import Plan
 from app.services import season
 from app.store import Store
+from app.web.job_threads import JobThreads, Progress
 
 log = logging.getLogger(__name__)
 
 
-class SeasonJobs:
+class SeasonJobs(JobThreads):
+    kind = "season"
+    stopped = (season.Cancelled,)
+    log = log
+
     def __init__(self, settings: Settings) -> None:
-        self._settings = settings
+        super().__init__(settings)
         self._client: Any = None
-        self._lock = threading.Lock()
-        self._threads: dict[str, threading.Thread] = {}
 
     def client(self) -> Any:
         with self._lock:
@@ -73,57 +75,23 @@ class SeasonJobs:
         if archive_id is not None:
             inputs["archive_id"] = archive_id
         job = store.add_job("season", inputs, season.inputs_digest(plan, hours), len(chosen))
-        thread = threading.Thread(
-            target=self._run,
-            args=(store, job.id, plan, list(hours), sampling, timezone, list(bad_lines)),
-            kwargs={"chunk_hours": chunk_hours},
-            name=f"season-job-{job.id}",
-            daemon=True,
-        )
-        self._threads[job.id] = thread
-        thread.start()
-        return job.id
+        all_hours, all_bad = list(hours), list(bad_lines)
 
-    def _run(
-        self,
-        store: Store,
-        job_id: str,
-        plan: Plan,
-        hours: list[ArchiveHour],
-        sampling: season.Sampling,
-        timezone: str | None,
-        bad_lines: list[BadLine],
-        *,
-        chunk_hours: int,
-    ) -> None:
-        try:
-            result = season.run_dask(
+        def work(progress: Progress, should_stop: Callable[[], bool]) -> dict[str, Any]:
+            return season.run_dask(
                 self.client(),
                 plan,
-                hours,
+                all_hours,
                 sampling=sampling,
                 timezone=timezone,
-                bad_lines=bad_lines,
+                bad_lines=all_bad,
                 chunk_hours=chunk_hours,
-                progress=lambda done, _total, left: store.job_progress(job_id, done, left),
-                should_stop=lambda: store.cancel_requested(job_id),
+                progress=progress,
+                should_stop=should_stop,
             )
-        except season.Cancelled as exc:
-            store.finish_job(job_id, "cancelled", error=str(exc))
-        except PlanError as exc:
-            store.finish_job(job_id, "failed", error=str(exc))
-        except Exception as exc:  # the job fails, the server does not
-            log.exception("season job %s failed", job_id)
-            store.finish_job(job_id, "failed", error=f"{type(exc).__name__}: {exc}")
-        else:
-            store.finish_job(job_id, "done", result)
-        finally:
-            self._threads.pop(job_id, None)
 
-    def wait(self, job_id: str, timeout_s: float | None = None) -> None:
-        thread = self._threads.get(job_id)
-        if thread is not None:
-            thread.join(timeout_s)
+        self.launch(store, job.id, work)
+        return job.id
 
     def shutdown(self) -> None:
         with self._lock:

@@ -11,28 +11,24 @@ from __future__ import annotations
 
 import hashlib
 import logging
-import threading
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-from app.config import Settings
 from app.errors import PlanError
 from app.services import tiles_prepare
-from app.services.tiles_area import Target, TileSet
+from app.services.tiles_area import Target
 from app.store import Store
+from app.web.job_threads import JobThreads, Progress
 
 log = logging.getLogger(__name__)
 
 
-class TileJobs:
-    def __init__(self, settings: Settings) -> None:
-        self._settings = settings
-        self._lock = threading.Lock()
-        self._threads: dict[str, threading.Thread] = {}
-
-    def running(self) -> bool:
-        with self._lock:
-            return any(t.is_alive() for t in self._threads.values())
+class TileJobs(JobThreads):
+    kind = "tiles"
+    stopped = (tiles_prepare.Stopped,)
+    failures = (tiles_prepare.FetchFailed, PlanError)
+    log = log
 
     def start(self, store: Store, target: Target) -> str:
         """Record the job and start its thread; the job's id. No tile server set, or a
@@ -60,50 +56,20 @@ class TileJobs:
                 "archive_sha256": hashlib.sha256(area_key).hexdigest(),
             }
             job = store.add_job("tiles", inputs, digests, tile_set.count)
-            thread = threading.Thread(
-                target=self._run,
-                args=(store, job.id, tile_set, template, target.name),
-                name=f"tiles-job-{job.id}",
-                daemon=True,
-            )
-            self._threads[job.id] = thread
-            thread.start()
+
+            def work(progress: Progress, should_stop: Callable[[], bool]) -> dict[str, Any]:
+                result = tiles_prepare.prepare(
+                    Path(settings.db_path),
+                    tile_set,
+                    url_template=template,
+                    attribution=settings.tile_attribution,
+                    rate_per_s=settings.tile_rate,
+                    name=target.name,
+                    progress=progress,
+                    should_stop=should_stop,
+                )
+                progress(tile_set.count, tile_set.count, 0.0)
+                return result.as_dict()
+
+            self.launch(store, job.id, work)
         return job.id
-
-    def _run(
-        self,
-        store: Store,
-        job_id: str,
-        tile_set: TileSet,
-        template: str,
-        name: str,
-    ) -> None:
-        settings = self._settings
-        try:
-            result = tiles_prepare.prepare(
-                Path(settings.db_path),
-                tile_set,
-                url_template=template,
-                attribution=settings.tile_attribution,
-                rate_per_s=settings.tile_rate,
-                name=name,
-                progress=lambda done, _total, left: store.job_progress(job_id, done, left),
-                should_stop=lambda: store.cancel_requested(job_id),
-            )
-        except tiles_prepare.Stopped as exc:
-            store.finish_job(job_id, "cancelled", error=str(exc))
-        except (tiles_prepare.FetchFailed, PlanError) as exc:
-            store.finish_job(job_id, "failed", error=str(exc))
-        except Exception as exc:  # the job fails, the server does not
-            log.exception("tiles job %s failed", job_id)
-            store.finish_job(job_id, "failed", error=f"{type(exc).__name__}: {exc}")
-        else:
-            store.job_progress(job_id, tile_set.count, 0.0)
-            store.finish_job(job_id, "done", result.as_dict())
-        finally:
-            self._threads.pop(job_id, None)
-
-    def wait(self, job_id: str, timeout_s: float | None = None) -> None:
-        thread = self._threads.get(job_id)
-        if thread is not None:
-            thread.join(timeout_s)
