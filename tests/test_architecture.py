@@ -291,3 +291,195 @@ def test_the_season_and_forecast_modules_are_split_by_job() -> None:
         lines = len(path.read_text().splitlines())
         assert lines <= 500, f"{name} has {lines} lines (issue 17: at most 500)"
         assert not _imports(path) & set(not_imported), f"{name} imports {not_imported}"
+
+
+# Issue 17: a module's _private names are its own. A helper another module needs gets a
+# public name in the module that owns it (or moves to a common module); an import of
+# another module's _private name (``from app.x import _helper``, inside a function too, or
+# ``x._helper`` on an imported app module) fails here. Dunder names (``__version__``) are
+# public. The imports below are in other lanes' files this session (round 2, issue 17): each
+# leaves the list when its module is mended; a listed import that is gone fails the test too,
+# so the list cannot go stale.
+PRIVATE_IMPORTS_BEING_MENDED: frozenset[str] = frozenset(
+    {
+        # app/formats/ork and app/services/ork (the dupcore lane)
+        *(
+            f"app.formats.ork -> app.formats.ork.{name}"
+            for name in (
+                "masses._weigh",
+                "model._PODS",
+                "parts._configurations",
+                "parts._fin_sets",
+                "parts._motors",
+                "parts._recovery",
+                "simulations._simulations",
+                "simulations._version",
+                "tree._layout_stage",
+                "tree._walk",
+                "values._children",
+                "values._name",
+                "values._num",
+                "values._text",
+            )
+        ),
+        *(
+            f"app.formats.ork.masses -> app.formats.ork.{name}"
+            for name in (
+                "model._FINS",
+                "model._NOT_WEIGHED",
+                "model._PODS",
+                "shapes._fin_planform",
+                "shapes._polygon",
+                "shapes._shell",
+                "tree._Placed",
+                "values._bool",
+                "values._density",
+                "values._name",
+                "values._num",
+                "values._text",
+            )
+        ),
+        *(
+            f"app.formats.ork.parts -> app.formats.ork.{name}"
+            for name in (
+                "masses._cluster_count",
+                "model._FINS",
+                "model._RECOVERY",
+                "shapes._fin_planform",
+                "shapes._polygon",
+                "tree._Placed",
+                "tree._walk",
+                "values._density",
+                "values._float",
+                "values._name",
+                "values._num",
+                "values._text",
+            )
+        ),
+        *(
+            f"app.formats.ork.shapes -> app.formats.ork.values.{name}"
+            for name in ("_float", "_name", "_num")
+        ),
+        *(
+            f"app.formats.ork.simulations -> app.formats.ork.values.{name}"
+            for name in ("_bool", "_float", "_num", "_text")
+        ),
+        *(
+            f"app.formats.ork.tree -> app.formats.ork.{name}"
+            for name in (
+                "model._BODY",
+                "model._FINS",
+                "model._INTERNAL",
+                "model._NOT_WEIGHED",
+                "model._PODS",
+                "model._RECOVERY",
+                "shapes._fin_planform",
+                "values._axial",
+                "values._children",
+                "values._name",
+                "values._num",
+            )
+        ),
+        *(
+            f"app.services.ork -> app.services.ork.{name}"
+            for name in (
+                "configurations._configurations",
+                "configurations._container",
+                "configurations._select",
+                "configurations._simulation",
+                "flightdata._burnout",
+                "flightdata._stored",
+                "flightdata._wind",
+                "recovery._device",
+                "recovery._recovery",
+                "schema_keys._finite_or_error",
+                "schema_keys._keep_what_the_plan_takes",
+                "schema_keys._paths",
+            )
+        ),
+        # app/plots (the plotlabels lane) and its use by app/web/season_page (figunits)
+        "app.plots -> app.plots.base._axis",
+        "app.plots -> app.plots.base._layout",
+        "app.plots -> app.plots.base._round",
+        "app.plots -> app.plots.profiles._break_wraps",
+        "app.plots.calibration -> app.plots.base._axis",
+        "app.plots.calibration -> app.plots.base._layout",
+        "app.plots.mapview -> app.plots.base._layout",
+        "app.plots.mapview -> app.plots.base._round",
+        "app.plots.mapview -> app.plots.zones._zones_by_name",
+        "app.plots.profiles -> app.plots.base._axis",
+        "app.plots.profiles -> app.plots.base._layout",
+        "app.plots.profiles -> app.plots.base._round",
+        "app.plots.zones -> app.plots.base._axis",
+        "app.plots.zones -> app.plots.base._layout",
+        "app.plots.zones -> app.plots.base._round",
+        "app.web.season_page -> app.plots._layout",
+        # app/web pages of the screens and formunits lanes
+        "app.web.landing_pages -> app.web.plan_pages._plan_page",
+        "app.web.landing_pages -> app.web.plan_pages._text",
+        "app.web.launchday -> app.web.wind_pages._page",
+        "app.web.wind_form -> app.web.pages._error_page",
+        "app.web.wind_form -> app.web.pages._form_page",
+    }
+)
+
+
+def _private(name: str) -> bool:
+    return name.startswith("_") and not (name.startswith("__") and name.endswith("__"))
+
+
+def _private_imports(name: str, path: Path) -> set[str]:
+    """``importer -> module.name`` for each _private name of another app module that the file
+    at ``path`` (module ``name``) imports or reads as an attribute of an imported module."""
+    modules = _modules()
+    found: set[str] = set()
+    bound: dict[str, str] = {}  # local name -> the app module it is bound to
+    tree = ast.parse(path.read_text())
+    for node in ast.walk(tree):
+        if isinstance(node, ast.ImportFrom) and node.module and node.module.startswith("app"):
+            for alias in node.names:
+                child = f"{node.module}.{alias.name}"
+                if child in modules:
+                    bound[alias.asname or alias.name] = child
+                elif _private(alias.name) and node.module != name:
+                    found.add(f"{name} -> {child}")
+        elif isinstance(node, ast.Import):
+            for alias in node.names:
+                if alias.name.startswith("app.") and alias.asname:
+                    bound[alias.asname] = alias.name
+    for node in ast.walk(tree):
+        if (
+            isinstance(node, ast.Attribute)
+            and isinstance(node.value, ast.Name)
+            and node.value.id in bound
+            and _private(node.attr)
+            and bound[node.value.id] != name
+        ):
+            found.add(f"{name} -> {bound[node.value.id]}.{node.attr}")
+    return found
+
+
+def test_no_module_imports_another_modules_private_names() -> None:
+    found = {f for name, path in _modules().items() for f in _private_imports(name, path)}
+    new = sorted(found - PRIVATE_IMPORTS_BEING_MENDED)
+    assert not new, "give these helpers a public name in the module that owns them:\n" + "\n".join(
+        new
+    )
+    mended = sorted(PRIVATE_IMPORTS_BEING_MENDED - found)
+    assert not mended, f"mended (or gone): take them out of PRIVATE_IMPORTS_BEING_MENDED: {mended}"
+
+
+def test_the_private_import_check_sees_both_forms(tmp_path: Path) -> None:
+    source = tmp_path / "mod.py"
+    source.write_text(
+        "from app.cli.common import _helper, __version__, public\n"
+        "from app import plots\n"
+        "def f():\n"
+        "    from app.web.pages import _page as page\n"
+        "    return plots._layout, plots.layout, page\n"
+    )
+    assert _private_imports("app.other", source) == {
+        "app.other -> app.cli.common._helper",
+        "app.other -> app.web.pages._page",
+        "app.other -> app.plots._layout",
+    }

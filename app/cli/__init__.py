@@ -19,13 +19,13 @@ from app.cli.common import (
     EXIT_SERVER_START,
     EXIT_UNAVAILABLE,
     UVICORN_STARTUP_FAILURE,
-    _format_error,
+    format_error,
     motor_lookup,
 )
-from app.cli.models import _run_model
-from app.cli.season import _archive, _season
-from app.cli.tools import _example, _ork, _serve
-from app.cli.windows import _day, _model_list, _wind, _window, window_table
+from app.cli.models import run_model
+from app.cli.season import archive_command, season_command
+from app.cli.tools import example_command, ork_command, serve_command
+from app.cli.windows import model_list, parse_day, wind_command, window_command, window_table
 from app.errors import (
     PlanError,
     ServiceUnavailable,
@@ -67,7 +67,7 @@ def build_parser() -> argparse.ArgumentParser:
             p.add_argument(
                 "--kml", metavar="FILE", help="write the zones as KML (needs site.lat, site.lon)"
             )
-        p.set_defaults(func=_run_model)
+        p.set_defaults(func=run_model)
 
     from app.services.wind import FORMATS
 
@@ -81,7 +81,7 @@ def build_parser() -> argparse.ArgumentParser:
     wind.add_argument("--station", default=None, help="station (FB: required; others: a label)")
     wind.add_argument(
         "--date",
-        type=_day,
+        type=parse_day,
         default=None,
         help="YYYY-MM-DD: dates an F214 window without a date, an FB bulletin's day",
     )
@@ -89,7 +89,7 @@ def build_parser() -> argparse.ArgumentParser:
     wind.add_argument(
         "--speed-unit", choices=("kt", "mph", "ms", "kmh"), default=None, help="CSV only"
     )
-    wind.set_defaults(func=_wind)
+    wind.set_defaults(func=wind_command)
 
     window = sub.add_parser(
         "window", help="the decision and green zone for each hour of a day (launch window)"
@@ -98,7 +98,7 @@ def build_parser() -> argparse.ArgumentParser:
     when = window.add_mutually_exclusive_group(required=True)
     when.add_argument(
         "--date",
-        type=_day,
+        type=parse_day,
         default=None,
         help="YYYY-MM-DD: fetch the day's forecast for site.lat/lon (RSO_FORECAST_URL)",
     )
@@ -112,7 +112,7 @@ def build_parser() -> argparse.ArgumentParser:
     members = window.add_mutually_exclusive_group()
     members.add_argument(
         "--models",
-        type=_model_list,
+        type=model_list,
         default=None,
         metavar="A,B,...",
         help="with --date: several forecast models (e.g. ecmwf_ifs025,gfs_seamless), one "
@@ -127,7 +127,7 @@ def build_parser() -> argparse.ArgumentParser:
         "--summary", action="store_true", help="one line per hour (and one per model)"
     )
     window.add_argument("--db", metavar="FILE", default=None, help=DB_HELP)
-    window.set_defaults(func=_window)
+    window.set_defaults(func=window_command)
 
     ork = sub.add_parser(
         "ork",
@@ -140,7 +140,7 @@ def build_parser() -> argparse.ArgumentParser:
         default=None,
         help="the motor configuration to read, by name or id (default: the file's selected one)",
     )
-    ork.set_defaults(func=_ork)
+    ork.set_defaults(func=ork_command)
     arch = sub.add_parser(
         "archive",
         help="write a weather archive (JSON Lines of {time, wind}) for `rsoplan season`",
@@ -159,12 +159,12 @@ def build_parser() -> argparse.ArgumentParser:
     )
     arch.add_argument("--lat", type=float, default=None, help="open-meteo: degrees north")
     arch.add_argument("--lon", type=float, default=None, help="open-meteo: degrees east")
-    arch.add_argument("--start", type=_day, default=None, help="open-meteo: YYYY-MM-DD")
-    arch.add_argument("--end", type=_day, default=None, help="open-meteo: YYYY-MM-DD")
+    arch.add_argument("--start", type=parse_day, default=None, help="open-meteo: YYYY-MM-DD")
+    arch.add_argument("--end", type=parse_day, default=None, help="open-meteo: YYYY-MM-DD")
     arch.add_argument("--top-m", type=float, default=None, help="open-meteo: top AMSL (m)")
     arch.add_argument("--elevation-m", type=float, default=None, help="open-meteo: site AMSL")
     arch.add_argument("--url", default=None, help="open-meteo: the API's URL")
-    arch.set_defaults(func=_archive)
+    arch.set_defaults(func=archive_command)
 
     seas = sub.add_parser(
         "season",
@@ -191,19 +191,19 @@ def build_parser() -> argparse.ArgumentParser:
     seas.add_argument("--summary", action="store_true", help="one line instead of the JSON")
     seas.add_argument("--quiet", action="store_true", help="no progress bar")
     seas.add_argument("--db", metavar="FILE", default=None, help=DB_HELP)
-    seas.set_defaults(func=_season)
+    seas.set_defaults(func=season_command)
 
     from app.cli.tiles import add_parser as add_tiles_parser
 
     add_tiles_parser(sub)  # rsoplan tiles prepare (app/cli/tiles.py)
 
     ex = sub.add_parser("example", help="print the built-in example plan")
-    ex.set_defaults(func=_example)
+    ex.set_defaults(func=example_command)
     serve = sub.add_parser("serve", help="run the web app")
     serve.add_argument("--host", default=None, help="address (default RSO_HOST or 127.0.0.1)")
     serve.add_argument("--port", type=int, default=None, help="port (default RSO_PORT or 8000)")
     serve.add_argument("--db", default=None, help="SQLite file (default RSO_DB_PATH)")
-    serve.set_defaults(func=_serve)
+    serve.set_defaults(func=serve_command)
     return parser
 
 
@@ -213,7 +213,7 @@ def main(argv: list[str] | None = None) -> int:
         args.func(args)
     except PlanError as exc:
         for err in exc.errors:
-            print(_format_error(err), file=sys.stderr)
+            print(format_error(err), file=sys.stderr)
         return EXIT_BAD_INPUT
     except ServiceUnavailable as exc:
         print(f"error: service unavailable: {exc}", file=sys.stderr)

@@ -30,7 +30,7 @@ EXIT_SERVER_START = 4
 UVICORN_STARTUP_FAILURE = 3  # uvicorn.main.STARTUP_FAILURE
 
 
-def _read_text(source: str, field: str) -> str:
+def read_text(source: str, field: str) -> str:
     """The text of a file or of stdin (``-``): UTF-8 (with or without a BOM), else Latin-1."""
     try:
         if source != "-":
@@ -44,25 +44,25 @@ def _read_text(source: str, field: str) -> str:
     return jsonsafe.decode_upload(data, field, f"{source}: a JSON or wind text file")
 
 
-def _read_json(source: str, field: str, prefix: str = "") -> Any:
-    return jsonsafe.loads(_read_text(source, field), field, prefix)
+def read_json(source: str, field: str, prefix: str = "") -> Any:
+    return jsonsafe.loads(read_text(source, field), field, prefix)
 
 
-def _read_plan(source: str) -> Plan:
+def read_plan(source: str) -> Plan:
     """A plan from a file, ``-`` (stdin) or ``example`` (the built-in example)."""
-    data: Any = example_plan() if source == "example" else _read_json(source, "plan")
+    data: Any = example_plan() if source == "example" else read_json(source, "plan")
     return validate(Plan, data)
 
 
-def _settings() -> Settings:
+def load_settings() -> Settings:
     try:
         return get_settings()
     except ValidationError as exc:
         raise PlanError(field_errors_from_pydantic(exc, "settings")) from exc
 
 
-def _db_path(args: argparse.Namespace) -> Path:
-    return Path(args.db) if getattr(args, "db", None) else _settings().db_path
+def db_path_of(args: argparse.Namespace) -> Path:
+    return Path(args.db) if getattr(args, "db", None) else load_settings().db_path
 
 
 def motor_lookup(path: Path) -> MotorLookup:
@@ -95,21 +95,21 @@ def motor_lookup(path: Path) -> MotorLookup:
     return lookup
 
 
-def _service(name: str) -> Any:
+def service_module(name: str) -> Any:
     # Imported when a model runs: `rsoplan example` and `--help` need none of them.
     from app.services import assess, ballistic, drift
 
     return {"assess": assess, "ballistic": ballistic, "drift": drift}[name]
 
 
-def _print_answer(answer: BaseModel, summary: str | None) -> None:
+def print_answer(answer: BaseModel, summary: str | None) -> None:
     if summary is not None:
         print(summary)
     else:
         print(answer.model_dump_json(indent=2))
 
 
-def _write(path: str, text: str, option: str) -> None:
+def write_file(path: str, text: str, option: str) -> None:
     try:
         Path(path).write_text(text, encoding="utf-8")
     except OSError as exc:
@@ -119,5 +119,5 @@ def _write(path: str, text: str, option: str) -> None:
 DB_HELP = "SQLite file of the app, for uploaded motors (motor.motor_id); default RSO_DB_PATH"
 
 
-def _format_error(err: FieldError) -> str:
+def format_error(err: FieldError) -> str:
     return f"error: {err.field}: {err.message}"

@@ -7,7 +7,14 @@ import json
 import sys
 from pathlib import Path
 
-from app.cli.common import _db_path, _print_answer, _read_plan, _service, _write, motor_lookup
+from app.cli.common import (
+    db_path_of,
+    motor_lookup,
+    print_answer,
+    read_plan,
+    service_module,
+    write_file,
+)
 from app.errors import (
     PlanError,
 )
@@ -15,7 +22,7 @@ from app.schemas.plan import Plan
 from app.store import Store
 
 
-def _profiled(plan: Plan, path: Path) -> Plan:
+def profiled(plan: Plan, path: Path) -> Plan:
     """The plan with its named error profile (simulation.error_profile) from the app's
     database at ``path`` (only read; a missing file is an error naming the field)."""
     if plan.simulation.error_profile is None:
@@ -31,10 +38,10 @@ def _profiled(plan: Plan, path: Path) -> Plan:
     return apply_error_profile(Store(path), plan)
 
 
-def _run_model(args: argparse.Namespace) -> None:
-    plan = _profiled(_read_plan(args.plan), _db_path(args))
-    service = _service(args.command)
-    answer = service.run(plan, motors=motor_lookup(_db_path(args)))
+def run_model(args: argparse.Namespace) -> None:
+    plan = profiled(read_plan(args.plan), db_path_of(args))
+    service = service_module(args.command)
+    answer = service.run(plan, motors=motor_lookup(db_path_of(args)))
     exports: list[tuple[str, str, str, str]] = []
     if args.command == "assess":
         # Both exports are made before anything is written or printed: a plan that cannot
@@ -50,7 +57,7 @@ def _run_model(args: argparse.Namespace) -> None:
         if args.kml:
             exports.append((args.kml, service.zones_kml(answer), "--kml", "lon/lat"))
     for path, text, option, _frame in exports:
-        _write(path, text, option)
+        write_file(path, text, option)
     for path, _text, _option, frame in exports:
         print(f"wrote {path} ({frame})", file=sys.stderr)
-    _print_answer(answer, service.summary(answer) if args.summary else None)
+    print_answer(answer, service.summary(answer) if args.summary else None)

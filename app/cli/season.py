@@ -9,7 +9,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from app.cli.common import _db_path, _read_plan, _read_text, _settings, _write, motor_lookup
+from app.cli.common import db_path_of, load_settings, motor_lookup, read_plan, read_text, write_file
 from app.errors import (
     PlanError,
     validate,
@@ -26,7 +26,7 @@ def _write_archive(archive: Any, out: str | None) -> None:
     if out is None or out == "-":
         sys.stdout.write(text)
     else:
-        _write(out, text, "--output")
+        write_file(out, text, "--output")
     print(
         f"{len(archive.hours)} hours ({archive.sky_hours} with a sky); "
         f"{len(archive.bad)} bad lines",
@@ -39,14 +39,14 @@ def _write_archive(archive: Any, out: str | None) -> None:
         print(f"bad: {where}line {bad.line}: {bad.message}", file=sys.stderr)
 
 
-def _archive(args: argparse.Namespace) -> None:
+def archive_command(args: argparse.Namespace) -> None:
     from app.formats import archive as archive_format
     from app.services import season_import
 
     if args.source == "igra2":
-        archive = archive_format.parse_igra2(_read_text(args.input, "file"))
+        archive = archive_format.parse_igra2(read_text(args.input, "file"))
     elif args.source == "jsonl":
-        archive = archive_format.read_jsonl(_read_text(args.input, "file"))
+        archive = archive_format.read_jsonl(read_text(args.input, "file"))
     elif args.source == "folder":
         archive = season_import.from_folder(
             Path(args.input),
@@ -57,7 +57,7 @@ def _archive(args: argparse.Namespace) -> None:
     else:
         if args.lat is None or args.lon is None or args.start is None or args.end is None:
             raise PlanError.single("--lat", "open-meteo needs --lat, --lon, --start and --end")
-        settings = _settings()
+        settings = load_settings()
         archive = season_import.from_open_meteo(
             args.lat,
             args.lon,
@@ -78,18 +78,18 @@ def _progress_bar(done: int, total: int, left_s: float | None) -> None:
     print(f"\r[{bar}] {done}/{total} hours{eta}", end="", file=sys.stderr, flush=True)
 
 
-def _season(args: argparse.Namespace) -> None:
+def season_command(args: argparse.Namespace) -> None:
     from app.formats.archive import read_jsonl
     from app.services import season
 
-    plan = _read_plan(args.plan)
+    plan = read_plan(args.plan)
     if args.samples is not None:
         if args.samples < 1:
             raise PlanError.single("--samples", f"{args.samples}: must be 1 or more")
         data = plan.model_dump()
         data["simulation"]["samples"] = args.samples
         plan = validate(Plan, data)
-    archive = read_jsonl(_read_text(args.archive, "archive"))
+    archive = read_jsonl(read_text(args.archive, "archive"))
     sampling = season.Sampling(every=args.every, daylight_only=args.daylight)
     progress = None if args.quiet else _progress_bar
     common: dict[str, Any] = {
@@ -98,12 +98,12 @@ def _season(args: argparse.Namespace) -> None:
         "bad_lines": archive.bad,
         "chunk_hours": args.chunk_hours,
         "progress": progress,
-        "motors": motor_lookup(_db_path(args)),
+        "motors": motor_lookup(db_path_of(args)),
     }
     if args.serial:
         answer = season.run_serial(plan, archive.hours, **common)
     else:
-        scheduler = args.scheduler or _settings().dask_scheduler
+        scheduler = args.scheduler or load_settings().dask_scheduler
         with season.dask_client(workers=args.workers, scheduler=scheduler) as client:
             answer = season.run_dask(client, plan, archive.hours, **common)
     if progress is not None:
@@ -111,5 +111,5 @@ def _season(args: argparse.Namespace) -> None:
     for bad in archive.bad:
         print(f"bad: {args.archive}: line {bad.line}: {bad.message}", file=sys.stderr)
     if args.csv:
-        _write(args.csv, season.to_csv(answer), "--csv")
+        write_file(args.csv, season.to_csv(answer), "--csv")
     print(season.summary_text(answer) if args.summary else json.dumps(answer, indent=1))

@@ -17,7 +17,7 @@ from app.errors import (
 from app.examples import example_plan
 
 
-def _ork(args: argparse.Namespace) -> None:
+def ork_command(args: argparse.Namespace) -> None:
     """``rsoplan ork FILE``: the plan fragment of an OpenRocket file (as POST /api/v1/ork/parse)."""
     from app.services import ork as ork_service
 
@@ -40,11 +40,11 @@ def _ork(args: argparse.Namespace) -> None:
     print(json.dumps(answer.model_dump(mode="json"), indent=2))
 
 
-def _example(_args: argparse.Namespace) -> None:
+def example_command(_args: argparse.Namespace) -> None:
     print(json.dumps(example_plan(), indent=2))
 
 
-def _serve(args: argparse.Namespace) -> None:
+def serve_command(args: argparse.Namespace) -> None:
     from app.serve import serve
 
     try:

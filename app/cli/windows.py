@@ -10,15 +10,15 @@ from datetime import date, datetime
 from pydantic import TypeAdapter, ValidationError
 
 from app.cli.common import (
-    _db_path,
-    _print_answer,
-    _read_json,
-    _read_plan,
-    _read_text,
-    _settings,
+    db_path_of,
+    load_settings,
     motor_lookup,
+    print_answer,
+    read_json,
+    read_plan,
+    read_text,
 )
-from app.cli.models import _profiled
+from app.cli.models import profiled
 from app.errors import (
     PlanError,
     field_errors_from_pydantic,
@@ -29,7 +29,7 @@ from app.schemas.window import WindowAnswer, WindowHourIn
 _HOURS = TypeAdapter(list[WindowHourIn])
 
 
-def _day(text: str) -> date:
+def parse_day(text: str) -> date:
     """An argparse type: YYYY-MM-DD."""
     try:
         return date.fromisoformat(text)
@@ -37,10 +37,10 @@ def _day(text: str) -> date:
         raise argparse.ArgumentTypeError(f"not a date YYYY-MM-DD: {text!r}") from exc
 
 
-def _wind(args: argparse.Namespace) -> None:
+def wind_command(args: argparse.Namespace) -> None:
     from app.services import wind as wind_service
 
-    text = _read_text(args.file, "file")
+    text = read_text(args.file, "file")
     wind = wind_service.parse(
         args.format,
         text,
@@ -57,7 +57,7 @@ def _wind(args: argparse.Namespace) -> None:
 def _hours(source: str) -> list[tuple[datetime, Wind]]:
     """A JSON list of ``{time, wind}`` (as POST /api/v1/window takes), or the answer of
     POST /api/v1/wind/forecast (``{"hours": [...]}``)."""
-    data = _read_json(source, "hours", "hours")
+    data = read_json(source, "hours", "hours")
     if isinstance(data, dict) and set(data) == {"hours"}:
         data = data["hours"]
     if not isinstance(data, list):
@@ -71,10 +71,10 @@ def _hours(source: str) -> list[tuple[datetime, Wind]]:
     return [(h.time, h.wind) for h in parsed]
 
 
-def _window(args: argparse.Namespace) -> None:
+def window_command(args: argparse.Namespace) -> None:
     from app.services import window as window_service
 
-    plan = _profiled(_read_plan(args.plan), _db_path(args))
+    plan = profiled(read_plan(args.plan), db_path_of(args))
     if args.hours is not None and (args.models or args.ensemble):
         field = "models" if args.models else "ensemble"
         raise PlanError.single(field, "only with --date (the hours given carry their wind)")
@@ -82,7 +82,7 @@ def _window(args: argparse.Namespace) -> None:
     if args.hours is not None:
         hours = _hours(args.hours)
     else:
-        settings = _settings()
+        settings = load_settings()
         hours = window_service.forecast_hours(
             plan,
             args.date,
@@ -98,12 +98,12 @@ def _window(args: argparse.Namespace) -> None:
             base_url=settings.forecast_url,
             timeout_s=settings.forecast_timeout_s,
         )
-    motors = motor_lookup(_db_path(args))
+    motors = motor_lookup(db_path_of(args))
     answer = window_service.run(plan, hours, motors=motors, skies=skies)
-    _print_answer(answer, window_table(answer) if args.summary else None)
+    print_answer(answer, window_table(answer) if args.summary else None)
 
 
-def _model_list(text: str) -> list[str]:
+def model_list(text: str) -> list[str]:
     return [n for n in text.replace(",", " ").split() if n]
 
 
