@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import json
 import sqlite3
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 from typing import Any
 
 from app.store.base import StoreBase
@@ -14,21 +14,29 @@ from app.store.table import Table
 
 
 @dataclass(frozen=True)
-class AssessmentRow:
-    """A stage-2 run. ``answer_json`` is kept as stored (canonical JSON) to compare bytes."""
+class AssessmentRun:
+    """What a stage-2 run was given and what its model said: the fields a new run
+    (:class:`NewAssessment`) and its stored row (:class:`AssessmentRow`) share, named once."""
 
-    id: str
-    plan_id: str
     wind: dict[str, Any]
     wind_source: str | None
     valid_from: str | None
     valid_to: str | None
     launch_time: str | None
     input: dict[str, Any]
-    answer_json: str
     model_status: str | None
     seed: int
     model_version: str
+
+
+@dataclass(frozen=True)
+class AssessmentRow(AssessmentRun):
+    """A stage-2 run. ``answer_json`` is kept as stored (canonical JSON) to compare bytes.
+    Its columns: the run's (:class:`AssessmentRun`), then these."""
+
+    id: str
+    plan_id: str
+    answer_json: str
     created_at: str
 
     @property
@@ -38,43 +46,25 @@ class AssessmentRow:
 
 
 @dataclass(frozen=True)
-class NewAssessment:
+class NewAssessment(AssessmentRun):
     """What a stage-2 run adds (the store gives it an id and a time)."""
 
-    wind: dict[str, Any]
-    wind_source: str | None
-    valid_from: str | None
-    valid_to: str | None
-    launch_time: str | None
-    input: dict[str, Any]
     answer: dict[str, Any]
-    model_status: str | None
-    seed: int
-    model_version: str
     created_at: str | None = None
 
     def stored(self, plan_id: str, assessment_id: str) -> AssessmentRow:
         """The row this run is stored as (its answer as canonical JSON, a time if none)."""
+        run = {f.name: getattr(self, f.name) for f in fields(AssessmentRun)}
         return AssessmentRow(
+            **run,
             id=assessment_id,
             plan_id=plan_id,
-            wind=self.wind,
-            wind_source=self.wind_source,
-            valid_from=self.valid_from,
-            valid_to=self.valid_to,
-            launch_time=self.launch_time,
-            input=self.input,
             answer_json=canonical_json(self.answer),
-            model_status=self.model_status,
-            seed=self.seed,
-            model_version=self.model_version,
             created_at=self.created_at or now_utc(),
         )
 
 
 TABLE = Table("assessments", AssessmentRow, json=["wind", "input"])
-COLUMNS, INSERT, from_row, to_params = TABLE.columns, TABLE.insert, TABLE.from_row, TABLE.to_params
-SELECT = TABLE.select()
 # A plan's assessments with their place in the plan's chain (the order they were written).
 _IN_ORDER = (
     TABLE.select("a") + " LEFT JOIN record_chain c"
@@ -103,19 +93,19 @@ class Assessments(StoreBase):
         conn: sqlite3.Connection, plan_id: str, assessment_id: str, new: NewAssessment
     ) -> AssessmentRow:
         row = new.stored(plan_id, assessment_id)
-        conn.execute(INSERT, to_params(row))
+        TABLE.write(conn, row)
         append_link(conn, plan_id, "assessments", assessment_id)
         return row
 
     def get_assessment(self, assessment_id: str) -> AssessmentRow | None:
-        return self._one(SELECT + " WHERE id = ?", (assessment_id,), from_row)
+        return self._get(TABLE, assessment_id)
 
     def list_assessments(self, plan_id: str) -> list[AssessmentRow]:
         """The plan's assessments in the order they were written."""
-        return self._all(_IN_ORDER + " ORDER BY c.seq, a.rowid", (plan_id,), from_row)
+        return self._all(_IN_ORDER + " ORDER BY c.seq, a.rowid", (plan_id,), TABLE.from_row)
 
     def latest_assessment(self, plan_id: str) -> AssessmentRow | None:
         """The assessment written last (not the one with the latest time)."""
         return self._one(
-            _IN_ORDER + " ORDER BY c.seq DESC, a.rowid DESC LIMIT 1", (plan_id,), from_row
+            _IN_ORDER + " ORDER BY c.seq DESC, a.rowid DESC LIMIT 1", (plan_id,), TABLE.from_row
         )

@@ -17,6 +17,7 @@ from pathlib import Path
 from typing import Any, TypeVar
 
 from app.store.db import connect
+from app.store.table import Table
 
 T = TypeVar("T")
 
@@ -62,3 +63,11 @@ class StoreBase:
         with self.reading() as conn:
             rows = conn.execute(sql, params).fetchall()
         return [make(r) for r in rows]
+
+    def _get(self, table: Table[T], value: str, column: str = "id") -> T | None:
+        """The row of ``table`` whose ``column`` is ``value``; None when there is none."""
+        return self._one(f"{table.select()} WHERE {column} = ?", (value,), table.from_row)
+
+    def _list(self, table: Table[T], order: str = "created_at, rowid") -> list[T]:
+        """Every row of ``table``, in ``order``."""
+        return self._all(f"{table.select()} ORDER BY {order}", (), table.from_row)

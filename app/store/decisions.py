@@ -28,8 +28,6 @@ class DecisionRow:
 
 
 TABLE = Table("decisions", DecisionRow)
-COLUMNS, INSERT, from_row, to_params = TABLE.columns, TABLE.insert, TABLE.from_row, TABLE.to_params
-SELECT = TABLE.select()
 
 
 class Decisions(StoreBase):
@@ -73,12 +71,7 @@ class Decisions(StoreBase):
     ) -> None:
         """The triggers refuse the same; this says it in words the RSO can act on."""
         if supersedes is None:
-            in_force = succession.head(conn, "decisions", assessment_id)
-            if in_force is not None:
-                raise Conflict(
-                    f"this assessment has decision {in_force} in force: a new decision "
-                    "names it in supersedes"
-                )
+            succession.refuse_a_second_head(conn, "decisions", assessment_id, "a new decision")
             return
         old = conn.execute(
             "SELECT a.plan_id, d.assessment_id FROM decisions d"
@@ -93,26 +86,15 @@ class Decisions(StoreBase):
                 "supersedes only one of its own assessment (a decision on a new assessment "
                 "supersedes nothing)"
             )
-        later = succession.superseded_by(conn, "decisions", supersedes)
-        if later is not None:
-            raise Conflict(
-                f"decision {supersedes} is already superseded by {later}; "
-                "supersede that one instead"
-            )
+        succession.refuse_a_fork(conn, "decisions", supersedes)
 
     @staticmethod
     def _insert_decision(conn: sqlite3.Connection, row: DecisionRow) -> None:
-        conn.execute(INSERT, to_params(row))
+        TABLE.write(conn, row)
 
     def get_decision(self, decision_id: str) -> DecisionRow | None:
-        return self._one(SELECT + " WHERE id = ?", (decision_id,), from_row)
+        return self._get(TABLE, decision_id)
 
     def list_decisions(self, plan_id: str) -> list[DecisionRow]:
         """The plan's decisions in the order they were written (the record's order)."""
-        return self._all(
-            TABLE.select("d") + " JOIN assessments a ON a.id = d.assessment_id"
-            " LEFT JOIN record_chain c ON c.record_table = 'decisions' AND c.record_id = d.id"
-            " WHERE a.plan_id = ? ORDER BY c.seq, d.rowid",
-            (plan_id,),
-            from_row,
-        )
+        return self._all(succession.plan_rows_sql(TABLE), (plan_id,), TABLE.from_row)

@@ -35,8 +35,6 @@ class JobRow:
 
 
 TABLE = Table("jobs", JobRow, json=["inputs", "result"], flags=["cancel_requested"])
-COLUMNS, INSERT, from_row, to_params = TABLE.columns, TABLE.insert, TABLE.from_row, TABLE.to_params
-SELECT = TABLE.select()
 
 
 class Jobs(StoreBase):
@@ -63,11 +61,11 @@ class Jobs(StoreBase):
             updated_at=now,
         )
         with self.writing() as conn:
-            conn.execute(INSERT, to_params(row))
+            TABLE.write(conn, row)
         return row
 
     def get_job(self, job_id: str) -> JobRow | None:
-        return self._one(SELECT + " WHERE id = ?", (job_id,), from_row)
+        return self._get(TABLE, job_id)
 
     def job_progress(self, job_id: str, hours_done: int, seconds_left: float | None) -> None:
         with self.writing() as conn:

@@ -36,8 +36,6 @@ class LandingRow:
 
 
 TABLE = Table("landings", LandingRow, json=["file"])
-COLUMNS, INSERT, from_row, to_params = TABLE.columns, TABLE.insert, TABLE.from_row, TABLE.to_params
-SELECT = TABLE.select()
 
 
 class Landings(StoreBase):
@@ -61,52 +59,37 @@ class Landings(StoreBase):
     ) -> None:
         """The triggers refuse the same; this says it in words the RSO can act on."""
         if supersedes is None:
-            in_force = succession.head(conn, "landings", assessment_id)
-            if in_force is not None:
-                raise Conflict(
-                    f"this assessment has landing {in_force} in force: a correction names "
-                    "it in supersedes"
-                )
+            succession.refuse_a_second_head(conn, "landings", assessment_id, "a correction")
             return
         old = conn.execute(
             "SELECT assessment_id FROM landings WHERE id = ?", (supersedes,)
         ).fetchone()
         if old is None or old["assessment_id"] != assessment_id:
             raise Conflict(f"no landing {supersedes} on this assessment")
-        later = succession.superseded_by(conn, "landings", supersedes)
-        if later is not None:
-            raise Conflict(
-                f"landing {supersedes} is already superseded by {later}; supersede that one instead"
-            )
+        succession.refuse_a_fork(conn, "landings", supersedes)
 
     @staticmethod
     def _insert_landing(conn: sqlite3.Connection, row: LandingRow) -> None:
-        conn.execute(INSERT, to_params(row))
+        TABLE.write(conn, row)
 
     def get_landing(self, landing_id: str) -> LandingRow | None:
-        return self._one(SELECT + " WHERE id = ?", (landing_id,), from_row)
+        return self._get(TABLE, landing_id)
 
     def list_landings(self, plan_id: str) -> list[LandingRow]:
         """The plan's landings in the order they were written (the record's order)."""
-        return self._all(
-            TABLE.select("l") + " JOIN assessments a ON a.id = l.assessment_id"
-            " LEFT JOIN record_chain c ON c.record_table = 'landings' AND c.record_id = l.id"
-            " WHERE a.plan_id = ? ORDER BY c.seq, l.rowid",
-            (plan_id,),
-            from_row,
-        )
+        return self._all(succession.plan_rows_sql(TABLE), (plan_id,), TABLE.from_row)
 
     def landings_in_force(self) -> list[tuple[LandingRow, AssessmentRow]]:
         """Every assessment's landing in force (the head of its chain) with its assessment,
         over all plans, in the order they were written."""
         with self.reading() as conn:
             rows = conn.execute(
-                succession.in_force_sql("landings", column_list(COLUMNS, "r"))
+                succession.in_force_sql("landings", column_list(TABLE.columns, "r"))
             ).fetchall()
             out = []
             for r in rows:
                 a = conn.execute(
-                    assessments.SELECT + " WHERE id = ?", (r["assessment_id"],)
+                    assessments.TABLE.select() + " WHERE id = ?", (r["assessment_id"],)
                 ).fetchone()
-                out.append((from_row(r), assessments.from_row(a)))
+                out.append((TABLE.from_row(r), assessments.TABLE.from_row(a)))
         return out

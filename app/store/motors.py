@@ -20,8 +20,6 @@ class MotorRow:
 
 
 TABLE = Table("motors", MotorRow)
-COLUMNS, INSERT, from_row, to_params = TABLE.columns, TABLE.insert, TABLE.from_row, TABLE.to_params
-SELECT = TABLE.select()
 
 
 class Motors(StoreBase):
@@ -36,14 +34,14 @@ class Motors(StoreBase):
 
     @staticmethod
     def _insert_motor(conn: sqlite3.Connection, row: MotorRow) -> None:
-        conn.execute(INSERT, to_params(row))
+        TABLE.write(conn, row)
 
     def get_motor(self, motor_id: str) -> str | None:
         """The .eng text of a saved motor, or None when the id names nothing."""
         return self._one("SELECT eng FROM motors WHERE id = ?", (motor_id,), lambda r: str(r[0]))
 
     def get_motor_row(self, motor_id: str) -> MotorRow | None:
-        return self._one(SELECT + " WHERE id = ?", (motor_id,), from_row)
+        return self._get(TABLE, motor_id)
 
     def list_motors(self) -> Sequence[MotorRow]:
-        return self._all(SELECT + " ORDER BY created_at, rowid", (), from_row)
+        return self._list(TABLE)

@@ -32,7 +32,6 @@ class SiteRow:
 
 ROCKETS = Table("rockets", RocketRow, json=["rocket"])
 SITES = Table("sites", SiteRow, json=["site", "features"])
-rocket_from_row, site_from_row = ROCKETS.from_row, SITES.from_row
 
 
 class Pack(StoreBase):
@@ -45,10 +44,10 @@ class Pack(StoreBase):
         return row
 
     def get_rocket(self, rocket_id: str) -> RocketRow | None:
-        return self._one(ROCKETS.select() + " WHERE id = ?", (rocket_id,), rocket_from_row)
+        return self._get(ROCKETS, rocket_id)
 
     def list_rockets(self) -> list[RocketRow]:
-        return self._all(ROCKETS.select() + " ORDER BY created_at, rowid", (), rocket_from_row)
+        return self._list(ROCKETS)
 
     def add_site(self, name: str, site: dict[str, Any], features: dict[str, Any] | None) -> SiteRow:
         row = SiteRow(new_id(), name, site, features, now_utc())
@@ -57,7 +56,7 @@ class Pack(StoreBase):
         return row
 
     def get_site(self, site_id: str) -> SiteRow | None:
-        return self._one(SITES.select() + " WHERE id = ?", (site_id,), site_from_row)
+        return self._get(SITES, site_id)
 
     def list_sites(self) -> list[SiteRow]:
-        return self._all(SITES.select() + " ORDER BY created_at, rowid", (), site_from_row)
+        return self._list(SITES)

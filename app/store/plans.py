@@ -28,10 +28,9 @@ class PlanRow:
 TABLE = Table(
     "plans", PlanRow, json=["plan"], flags=["imported_signer_known"], computed=["assessment_count"]
 )
-COLUMNS, INSERT, from_row, to_params = TABLE.columns, TABLE.insert, TABLE.from_row, TABLE.to_params
 # Every plan read also counts its assessments (the list page shows it).
 SELECT = (
-    f"SELECT {column_list(COLUMNS, 'p')}, (SELECT count(*) FROM assessments a"
+    f"SELECT {column_list(TABLE.columns, 'p')}, (SELECT count(*) FROM assessments a"
     " WHERE a.plan_id = p.id) AS assessment_count FROM plans p"
 )
 
@@ -48,11 +47,11 @@ class Plans(StoreBase):
     @staticmethod
     def _insert_plan(conn: sqlite3.Connection, row: PlanRow) -> None:
         """Write the plan and link it as the first row of its own chain."""
-        conn.execute(INSERT, to_params(row))
+        TABLE.write(conn, row)
         append_link(conn, row.id, "plans", row.id)
 
     def get_plan(self, plan_id: str) -> PlanRow | None:
-        return self._one(SELECT + " WHERE p.id = ?", (plan_id,), from_row)
+        return self._one(SELECT + " WHERE p.id = ?", (plan_id,), TABLE.from_row)
 
     def list_plans(self) -> list[PlanRow]:
-        return self._all(SELECT + " ORDER BY p.created_at, p.rowid", (), from_row)
+        return self._all(SELECT + " ORDER BY p.created_at, p.rowid", (), TABLE.from_row)

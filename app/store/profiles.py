@@ -25,8 +25,6 @@ class ErrorProfileRow:
 
 
 TABLE = Table("error_profiles", ErrorProfileRow, json=["fit"])
-COLUMNS, INSERT, from_row, to_params = TABLE.columns, TABLE.insert, TABLE.from_row, TABLE.to_params
-SELECT = TABLE.select()
 
 
 class Profiles(StoreBase):
@@ -47,11 +45,11 @@ class Profiles(StoreBase):
         with self.writing() as conn:
             if conn.execute("SELECT 1 FROM error_profiles WHERE name = ?", (name,)).fetchone():
                 raise Conflict(f"an error profile named {name!r} exists: profiles never change")
-            conn.execute(INSERT, to_params(row))
+            TABLE.write(conn, row)
         return row
 
     def get_error_profile(self, name: str) -> ErrorProfileRow | None:
-        return self._one(SELECT + " WHERE name = ?", (name,), from_row)
+        return self._get(TABLE, name, "name")
 
     def list_error_profiles(self) -> list[ErrorProfileRow]:
-        return self._all(SELECT + " ORDER BY rowid", (), from_row)
+        return self._list(TABLE, "rowid")

@@ -8,6 +8,10 @@ another assessment's row; these reads let the writers say why in words the RSO c
 from __future__ import annotations
 
 import sqlite3
+from typing import Any
+
+from app.store.db import Conflict
+from app.store.table import Table
 
 # The tables whose rows supersede one another (their key column is ``id``, their link
 # ``supersedes``, their owner ``assessment_id``).
@@ -36,6 +40,39 @@ def superseded_by(conn: sqlite3.Connection, table: str, row_id: str) -> str | No
         f"SELECT id FROM {_table(table)} WHERE supersedes = ?", (row_id,)
     ).fetchone()
     return None if later is None else str(later["id"])
+
+
+def refuse_a_second_head(
+    conn: sqlite3.Connection, table: str, assessment_id: str, newcomer: str
+) -> None:
+    """Conflict when the assessment has a row in force and a new row supersedes nothing
+    (``newcomer``: what the new row is called in the message)."""
+    in_force = head(conn, table, assessment_id)
+    if in_force is not None:
+        raise Conflict(
+            f"this assessment has {table[:-1]} {in_force} in force: {newcomer} names "
+            "it in supersedes"
+        )
+
+
+def refuse_a_fork(conn: sqlite3.Connection, table: str, supersedes: str) -> None:
+    """Conflict when the row ``supersedes`` names is superseded already."""
+    later = superseded_by(conn, table, supersedes)
+    if later is not None:
+        raise Conflict(
+            f"{table[:-1]} {supersedes} is already superseded by {later}; "
+            "supersede that one instead"
+        )
+
+
+def plan_rows_sql(table: Table[Any]) -> str:
+    """A plan's rows of ``table`` (the parameter: the plan's id) in the order they were
+    written: their places in the plan's chain."""
+    return (
+        f"{table.select('r')} JOIN assessments a ON a.id = r.assessment_id"
+        f" LEFT JOIN record_chain c ON c.record_table = '{_table(table.name)}'"
+        " AND c.record_id = r.id WHERE a.plan_id = ? ORDER BY c.seq, r.rowid"
+    )
 
 
 def in_force_sql(table: str, columns: str) -> str:

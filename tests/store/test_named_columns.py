@@ -105,9 +105,10 @@ def test_no_select_star_outside_the_chain_hash() -> None:
 
 
 def test_each_table_has_one_mapper_and_its_inserts_name_every_column() -> None:
-    """Every table module maps rows in ``from_row`` (or one ``*_from_row`` per table) and
+    """Every table module maps rows in its one ``Table`` (``TABLE``, or one per table) and
     writes the columns it reads: the SELECT and the INSERT name the same list."""
-    for module in (assessments, decisions, jobs, landings, motors, plans, profiles):
-        assert callable(module.from_row) and callable(module.to_params)
-        assert module.INSERT.count("?") == len(module.COLUMNS), module.__name__
-    assert callable(pack.rocket_from_row) and callable(pack.site_from_row)
+    tables = [m.TABLE for m in (assessments, decisions, jobs, landings, motors, plans, profiles)]
+    for table in [*tables, pack.ROCKETS, pack.SITES]:
+        assert callable(table.from_row) and callable(table.to_params)
+        assert table.insert.count("?") == len(table.columns), table.name
+        assert table.select() == f"SELECT {', '.join(table.columns)} FROM {table.name}"
