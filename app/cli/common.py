@@ -1,11 +1,12 @@
 """What every command shares: exit codes, reading a plan or a file named on the command
-line, the app's settings and database, printing an answer, writing a file."""
+line, the app's settings and database, printing an answer, writing a file, a progress bar."""
 
 from __future__ import annotations
 
 import argparse
 import sqlite3
 import sys
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -54,9 +55,11 @@ def read_plan(source: str) -> Plan:
     return validate(Plan, data)
 
 
-def load_settings() -> Settings:
+def load_settings(**overrides: object) -> Settings:
+    """The app's settings (RSO_* variables, then ``overrides``); a bad one is a PlanError
+    naming it."""
     try:
-        return get_settings()
+        return get_settings(**overrides)
     except ValidationError as exc:
         raise PlanError(field_errors_from_pydantic(exc, "settings")) from exc
 
@@ -121,3 +124,19 @@ DB_HELP = "SQLite file of the app, for uploaded motors (motor.motor_id); default
 
 def format_error(err: FieldError) -> str:
     return f"error: {err.field}: {err.message}"
+
+
+def progress_bar(unit: str, grouping: str = "") -> Callable[[int, int, float | None], None]:
+    """A progress report for a long command: ``[####......] done/total unit, N s left`` on
+    stderr, redrawn on one line (the command ends it with a newline). ``grouping``: the
+    numbers' format (``","``: thousands separated)."""
+
+    def draw(done: int, total: int, left_s: float | None) -> None:
+        width = 30
+        filled = int(width * done / total) if total else width
+        eta = "" if left_s is None else f", {left_s:.0f} s left"
+        bar = "#" * filled + "." * (width - filled)
+        counts = f"{done:{grouping}}/{total:{grouping}}"
+        print(f"\r[{bar}] {counts} {unit}{eta}", end="", file=sys.stderr, flush=True)
+
+    return draw

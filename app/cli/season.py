@@ -9,7 +9,15 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from app.cli.common import db_path_of, load_settings, motor_lookup, read_plan, read_text, write_file
+from app.cli.common import (
+    db_path_of,
+    load_settings,
+    motor_lookup,
+    progress_bar,
+    read_plan,
+    read_text,
+    write_file,
+)
 from app.errors import (
     PlanError,
     validate,
@@ -70,14 +78,6 @@ def archive_command(args: argparse.Namespace) -> None:
     _write_archive(archive, args.output)
 
 
-def _progress_bar(done: int, total: int, left_s: float | None) -> None:
-    width = 30
-    filled = int(width * done / total) if total else width
-    eta = "" if left_s is None else f", {left_s:.0f} s left"
-    bar = "#" * filled + "." * (width - filled)
-    print(f"\r[{bar}] {done}/{total} hours{eta}", end="", file=sys.stderr, flush=True)
-
-
 def season_command(args: argparse.Namespace) -> None:
     from app.formats.archive import read_jsonl
     from app.services import season
@@ -91,7 +91,7 @@ def season_command(args: argparse.Namespace) -> None:
         plan = validate(Plan, data)
     archive = read_jsonl(read_text(args.archive, "archive"))
     sampling = season.Sampling(every=args.every, daylight_only=args.daylight)
-    progress = None if args.quiet else _progress_bar
+    progress = None if args.quiet else progress_bar("hours")
     common: dict[str, Any] = {
         "sampling": sampling,
         "timezone": args.timezone,

@@ -16,10 +16,8 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from pydantic import ValidationError
-
-from app.config import get_settings
-from app.errors import PlanError, ServiceUnavailable, field_errors_from_pydantic
+from app.cli.common import load_settings, progress_bar
+from app.errors import PlanError, ServiceUnavailable
 from app.services import tiles_prepare
 from app.services.tiles_area import DEFAULT_MARGIN_M, target_for
 from app.store import Store
@@ -35,19 +33,8 @@ def _bounds(text: str) -> list[float]:
     return values
 
 
-def _progress_bar(done: int, total: int, left_s: float | None) -> None:
-    width = 30
-    filled = int(width * done / total) if total else width
-    eta = "" if left_s is None else f", {left_s:.0f} s left"
-    bar = "#" * filled + "." * (width - filled)
-    print(f"\r[{bar}] {done:,}/{total:,} tiles{eta}", end="", file=sys.stderr, flush=True)
-
-
 def _prepare(args: argparse.Namespace) -> None:
-    try:
-        settings = get_settings(**({"db_path": Path(args.db)} if args.db else {}))
-    except ValidationError as exc:
-        raise PlanError(field_errors_from_pydantic(exc, "settings")) from exc
+    settings = load_settings(**({"db_path": Path(args.db)} if args.db else {}))
     url = tiles_prepare.check_url(args.url or settings.tile_url)
     rate = settings.tile_rate if args.rate is None else args.rate
     if not (0 < rate <= 50):
@@ -68,7 +55,7 @@ def _prepare(args: argparse.Namespace) -> None:
         )
     finally:
         store.close()
-    progress = None if args.quiet else _progress_bar
+    progress = None if args.quiet else progress_bar("tiles", ",")
     try:
         result = tiles_prepare.prepare(
             settings.db_path,

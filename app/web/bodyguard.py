@@ -24,7 +24,7 @@ from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
 from app import jsonsafe
 from app.errors import PlanError, error_body
-from app.web.http_errors import error_response
+from app.web.http_errors import answer_unless_started, error_response
 
 _API_PREFIX = "/api/"
 _BODY_METHODS = frozenset({"POST", "PUT", "PATCH"})
@@ -162,22 +162,17 @@ class BodyLimitMiddleware:
                 return
             app_receive = _replay(raw, receive)
 
-        response_started = False
-
-        async def watching_send(message: Message) -> None:
-            nonlocal response_started
-            if message["type"] == "http.response.start":
-                response_started = True
-            await send(message)
-
-        try:
-            await self.app(scope, app_receive, watching_send)
-        except BodyTooLarge:
-            # Normally the routes' exception middleware answers it; this catches a read made
-            # outside the routes.
-            if response_started:
-                raise
-            await _too_large(None, limit)(scope, receive, send)
+        # Normally the routes' exception middleware answers a BodyTooLarge; this catches a
+        # read made outside the routes.
+        await answer_unless_started(
+            self.app,
+            scope,
+            receive,
+            send,
+            app_receive=app_receive,
+            caught=BodyTooLarge,
+            answer=lambda: _too_large(None, limit),
+        )
 
 
 def _too_large(declared: int | None, limit: int) -> JSONResponse:

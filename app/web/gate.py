@@ -33,15 +33,10 @@ from starlette.requests import Request
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
 from app.config import Settings
+from app.web.http_errors import answer_unless_started, error_response
 
 SAFE_METHODS = frozenset({"GET", "HEAD", "OPTIONS"})
 ALLOWED_FETCH_SITES = frozenset({"same-origin", "none"})
-
-
-def _error(status: int, field: str, message: str, **kwargs: Any) -> Any:
-    from app.web.middleware import error_response
-
-    return error_response(status, field, message, **kwargs)
 
 
 def cross_site_reason(scope: Scope) -> str | None:
@@ -71,7 +66,7 @@ class SameOriginWritesMiddleware:
         if scope["type"] == "http" and scope["method"] not in SAFE_METHODS:
             reason = cross_site_reason(scope)
             if reason is not None:
-                await _error(403, "origin", reason)(scope, receive, send)
+                await error_response(403, "origin", reason)(scope, receive, send)
                 return
         await self.app(scope, receive, send)
 
@@ -135,11 +130,15 @@ class WriteAuthMiddleware:
             require_api_write(request)
         except NotAuthorized as exc:
             headers = {"WWW-Authenticate": "Bearer"}
-            await _error(401, "authorization", str(exc), headers=headers)(scope, receive, send)
+            await error_response(401, "authorization", str(exc), headers=headers)(
+                scope, receive, send
+            )
             return
         except TooManyAttempts as exc:
             headers = {"Retry-After": exc.retry_after}
-            await _error(429, "authorization", str(exc), headers=headers)(scope, receive, send)
+            await error_response(429, "authorization", str(exc), headers=headers)(
+                scope, receive, send
+            )
             return
         await self.app(scope, receive, send)
 
@@ -158,7 +157,6 @@ class BodyTimeoutMiddleware:
             await self.app(scope, receive, send)
             return
         body_done = False
-        started = False
 
         async def timed_receive() -> Message:
             nonlocal body_done
@@ -172,21 +170,16 @@ class BodyTimeoutMiddleware:
                 body_done = True
             return message
 
-        async def watching_send(message: Message) -> None:
-            nonlocal started
-            if message["type"] == "http.response.start":
-                started = True
-            await send(message)
-
-        try:
-            await self.app(scope, timed_receive, watching_send)
-        except _SlowBody:
-            if started:
-                raise
-            message = f"the request body did not arrive within {self.timeout_s:g} s"
-            await _error(408, "body", message, headers={"Connection": "close"})(
-                scope, receive, send
-            )
+        message = f"the request body did not arrive within {self.timeout_s:g} s"
+        await answer_unless_started(
+            self.app,
+            scope,
+            receive,
+            send,
+            app_receive=timed_receive,
+            caught=_SlowBody,
+            answer=lambda: error_response(408, "body", message, headers={"Connection": "close"}),
+        )
 
 
 def install(app: FastAPI, settings: Settings) -> None:

@@ -6,12 +6,14 @@
 from __future__ import annotations
 
 import json
+from collections.abc import Callable
 from typing import Any
 
 from fastapi import FastAPI, Request
 from fastapi.responses import JSONResponse
 from starlette.exceptions import HTTPException as StarletteHTTPException
 from starlette.responses import Response
+from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
 from app.errors import FieldError, error_body
 
@@ -19,6 +21,36 @@ from app.errors import FieldError, error_body
 def error_response(status: int, field: str, message: str, **kwargs: Any) -> JSONResponse:
     """An answer in the one error shape."""
     return JSONResponse(error_body([FieldError(field, message)]), status, **kwargs)
+
+
+async def answer_unless_started(
+    app: ASGIApp,
+    scope: Scope,
+    receive: Receive,
+    send: Send,
+    *,
+    app_receive: Receive,
+    caught: type[Exception],
+    answer: Callable[[], Response],
+) -> None:
+    """A guard's call of the app inside it (``app_receive``: the guard's own receive): when
+    the app raises ``caught`` before its response has started, the client gets ``answer()``
+    instead; once the response has started it re-raises (half an answer cannot be taken
+    back)."""
+    started = False
+
+    async def watching_send(message: Message) -> None:
+        nonlocal started
+        if message["type"] == "http.response.start":
+            started = True
+        await send(message)
+
+    try:
+        await app(scope, app_receive, watching_send)
+    except caught:
+        if started:
+            raise
+        await answer()(scope, receive, send)
 
 
 _HTTP_FIELDS = {

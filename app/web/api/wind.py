@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from datetime import date as Date
 from datetime import datetime
+from functools import partial
 from typing import Annotated, Any, Literal
 
 import httpx
@@ -157,27 +158,18 @@ def fetch_forecast(
     ``models``: one member per model; ``ensemble``: the ensemble API's control and members
     (``settings.ensemble_url``); see docs/ensembles.md."""
     if body.ensemble is not None:
-        hours = forecast.fetch_ensemble_day(
-            body.lat,
-            body.lon,
-            body.date,
-            body.ensemble,
-            base_url=settings.ensemble_url,
-            timeout_s=settings.forecast_timeout_s,
-            top_m_amsl=body.top_m_amsl,
-            elevation_m=body.elevation_m,
-            transport=transport,
+        fetch = partial(
+            forecast.fetch_ensemble_day, ensemble=body.ensemble, base_url=settings.ensemble_url
         )
     else:
-        hours = forecast.fetch_day(
-            body.lat,
-            body.lon,
-            body.date,
-            base_url=settings.forecast_url,
-            timeout_s=settings.forecast_timeout_s,
-            top_m_amsl=body.top_m_amsl,
-            elevation_m=body.elevation_m,
-            transport=transport,
-            models=body.models,
-        )
+        fetch = partial(forecast.fetch_day, base_url=settings.forecast_url, models=body.models)
+    hours = fetch(
+        body.lat,
+        body.lon,
+        body.date,
+        timeout_s=settings.forecast_timeout_s,
+        top_m_amsl=body.top_m_amsl,
+        elevation_m=body.elevation_m,
+        transport=transport,
+    )
     return ForecastAnswer(hours=[ForecastHourOut(time=h.time, wind=h.wind) for h in hours])
