@@ -2,8 +2,8 @@
 write. The API always answers in SI; only what a person reads is converted.
 
 US: ft for heights and short distances, mi for long ones, ft/s for vertical and flight
-speeds, kt for winds aloft, mph for the surface wind (the safety codes' unit), lb, in.
-Metric: m, km, m/s, kg, cm.
+speeds, kt for winds aloft, mph for the surface wind (the safety codes' unit), lb, in, ft·lbf
+for an impact's energy. Metric: m, km, m/s, kg, cm, J.
 
 :class:`Units` formats one SI number; :meth:`Units.text` rewrites a service's sentence (its
 warnings and findings are SI text such as "the blue zone (expected ballistic range 1,234 m)
@@ -34,6 +34,10 @@ from app.units import FT, INCH, KMH, KT, LB, MPH, NMI, STATUTE_MILE
 System = Literal["us", "metric"]
 SYSTEMS: dict[str, str] = {"us": "US (ft, mi, mph, kt, lb)", "metric": "metric (m, km, m/s, kg)"}
 MILE = STATUTE_MILE  # m in one statute mile
+# The pound-force is the weight of a pound under standard gravity (9.80665 m/s², exact by
+# the 1901 CGPM's definition), so a foot-pound-force is exactly FT * LB * 9.80665 J.
+STANDARD_GRAVITY = 9.80665  # m/s²
+FT_LBF = FT * LB * STANDARD_GRAVITY  # J in one foot-pound-force (1.3558179483314004)
 
 
 def _n(value: float, digits: int) -> str:
@@ -86,6 +90,10 @@ class Units:
     @property
     def mass_unit(self) -> str:
         return "lb" if self.us else "kg"
+
+    @property
+    def energy_unit(self) -> str:
+        return "ft·lbf" if self.us else "J"
 
     def height(self, m: Any, digits: int = 0) -> str:
         """A height or short distance: ft or m."""
@@ -149,6 +157,12 @@ class Units:
         if not _is_number(kg):
             return "–"
         return f"{_n(kg / LB, digits)} lb" if self.us else f"{_n(kg, digits)} kg"
+
+    def energy(self, j: Any, digits: int = 0) -> str:
+        """An impact's kinetic energy: ft·lbf (foot-pound-force) or J."""
+        if not _is_number(j):
+            return "–"
+        return f"{_n(j / FT_LBF if self.us else j, digits)} {self.energy_unit}"
 
     def small(self, m: Any, digits: int = 1) -> str:
         if not _is_number(m):
@@ -222,13 +236,14 @@ class Units:
             "surface": self.surface_wind,
             "mass": self.mass,
             "road": self.road_speed,
+            "energy": self.energy,
         }
         return sign + formats[kind](si, digits)
 
 
 _NUM = r"(?P<{p}_sign>[-−])?(?P<{p}_num>\d{{1,3}}(?:,\d{{3}})+|\d+)(?P<{p}_dec>\.\d+)?"
 _UNIT = (
-    r"(?P<{p}_unit>statute miles|ft/s|m/s|km/h|mph|km|kg|ft|mi|kt|lb|NM|SM|m)"
+    r"(?P<{p}_unit>statute miles|ft·lbf|ft/s|m/s|km/h|mph|km|kg|ft|mi|kt|lb|NM|SM|m|J)"
     r"(?![\w/²³^])"
 )
 _ONE = r"(?<![\w.,/])" + _NUM + r"[ \u00a0]" + _UNIT
@@ -250,6 +265,8 @@ _TO_SI: dict[str, float] = {
     "mph": MPH,
     "kt": KT,
     "lb": LB,
+    "J": 1.0,
+    "ft·lbf": FT_LBF,
 }
 _KIND: dict[str, str] = {
     "m": "height",
@@ -266,11 +283,13 @@ _KIND: dict[str, str] = {
     "km/h": "road",
     "kg": "mass",
     "lb": "mass",
+    "J": "energy",
+    "ft·lbf": "energy",
 }
 # The system each unit belongs to; nautical miles are both (the aviation unit of a waiver).
 _SYSTEM: dict[str, System | None] = {
-    **dict.fromkeys(("m", "km", "m/s", "km/h", "kg"), "metric"),
-    **dict.fromkeys(("ft", "mi", "statute miles", "SM", "ft/s", "mph", "kt", "lb"), "us"),
+    **dict.fromkeys(("m", "km", "m/s", "km/h", "kg", "J"), "metric"),
+    **dict.fromkeys(("ft", "mi", "statute miles", "SM", "ft/s", "mph", "kt", "lb", "ft·lbf"), "us"),
     "NM": None,
 }
 
@@ -284,6 +303,7 @@ _TARGET: dict[str, tuple[float, float]] = {
     "surface": (MPH, 1.0),
     "mass": (LB, 1.0),
     "road": (MPH, KMH),
+    "energy": (FT_LBF, 1.0),
 }
 
 

@@ -385,19 +385,24 @@ def test_the_close_up_has_its_own_legend(answer: AssessAnswer) -> None:
     assert close["layout"]["yaxis"]["scaleanchor"] == "x"
 
 
-def test_the_season_landing_plot_draws_the_features_in_its_metres() -> None:
+def test_the_season_landing_plot_draws_the_features_in_its_units() -> None:
+    from app.quantities import MILE
     from app.web.season_page import landings_figure
+    from app.web.unitsys import Units
 
     house = _feature("dwelling", "Farm", [[1500.0, -800.0]])
     fig = landings_figure({"months": []}, [house])
     [trace] = [t for t in fig["data"] if t.get("meta", {}).get("role") == "feature"]
-    assert (trace["x"][0], trace["y"][0]) == (1500.0, -800.0)  # metres, as its axes
-    assert fig["layout"]["xaxis"]["title"]["text"] == "east (m)"
-    assert (
-        trace["text"][0] == f"Farm<br>Dwelling, {math.hypot(1500, 800):,.0f} m from the launch site"
-    )
+    assert (trace["x"][0], trace["y"][0]) == (1.5, -0.8)  # km, as its axes (metric default)
+    assert fig["layout"]["xaxis"]["title"]["text"] == "east (km)"
+    far = f"{math.hypot(1.5, 0.8):,.2f} km"
+    assert trace["text"][0] == f"Farm<br>Dwelling, {far} from the launch site"
     [label] = [a for a in fig["layout"]["annotations"] if a["name"] == "feature-label"]
-    assert (label["x"], label["y"], label["text"]) == (1500.0, -800.0, "Farm")
+    assert (label["x"], label["y"], label["text"]) == (1.5, -0.8, "Farm")
+    us = landings_figure({"months": []}, [house], Units("us"))
+    [trace] = [t for t in us["data"] if t.get("meta", {}).get("role") == "feature"]
+    assert trace["x"][0] == pytest.approx(1500.0 / MILE, abs=1e-4)
+    assert us["layout"]["yaxis"]["title"]["text"] == "north (mi)"
 
 
 def test_the_map_names_the_nearest_six_features_and_points_north(answer: AssessAnswer) -> None:

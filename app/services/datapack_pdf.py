@@ -19,7 +19,7 @@ from __future__ import annotations
 import io
 import math
 import textwrap
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from typing import Any
 
 import numpy as np
@@ -44,6 +44,7 @@ from app.services.datapack import (
     zone_size_short,
     zone_size_words,
 )
+from app.services.datapack_flight import page_flight
 from app.store import AssessmentRow
 from app.units import FT, KT
 
@@ -399,15 +400,20 @@ def render_pdf(row: AssessmentRow, plan_name: str, u: Units = US, labels: Labels
         "Producer": None,
     }
     with PdfPages(buffer, metadata=metadata) as pdf:
-        for make in (
-            lambda: page_one(row, plan_name, features, u, labels),
-            lambda: page_details(row, features, u, labels),
-            lambda: page_wind(row, u),
-        ):
-            fig = make()
+        pages = 0
+        makers: list[Callable[[int], Figure | None]] = [
+            lambda _n: page_one(row, plan_name, features, u, labels),
+            lambda _n: page_details(row, features, u, labels),
+            lambda _n: page_wind(row, u),
+            # the whole flight's tables (app/services/datapack_flight.py), when flown
+            lambda n: page_flight(row.answer, u, n),
+        ]
+        for make in makers:
+            fig = make(pages + 1)
             if fig is None:
                 continue
             pdf.savefig(fig)
+            pages += 1
     return buffer.getvalue()
 
 

@@ -8,6 +8,7 @@ app/web/plan_pages.py's router; the saved-plan pages' 404 page is here too.
 from __future__ import annotations
 
 from collections.abc import Callable
+from dataclasses import dataclass
 from functools import partial
 from typing import Any
 
@@ -26,8 +27,6 @@ from app.web.respond import respond, wants_json
 from app.web.templating import render
 from app.web.unitsys import Units
 
-METRIC = Units("metric")
-
 router = APIRouter(tags=["pages"])
 
 
@@ -44,7 +43,8 @@ def datapack_data(store: Store, assessment_id: str) -> dict[str, Any]:
             for x in landings_service.plan_landings(store, plan.id)
             if x.assessment_id == row.id
         ],
-        "figures": _figures(row),
+        # SI with the unit named (docs/api.md); the page writes them in its units.
+        "figures": figures_si(row),
     }
 
 
@@ -54,60 +54,107 @@ def _number(value: Any, unit: str, digits: int = 0) -> str | None:
     return None
 
 
-def _given(value: Any, say: Callable[[Any], str], suffix: str = "") -> str | None:
-    """``say(value)`` and its suffix for a number, None for an absent one."""
-    if isinstance(value, int | float) and not isinstance(value, bool):
-        return f"{say(value)} {suffix}".strip()
-    return None
+def _is_number(value: Any) -> bool:
+    return isinstance(value, int | float) and not isinstance(value, bool)
 
 
-def _figures(row: AssessmentRow, u: Units = METRIC) -> list[dict[str, str]]:
-    """The numbers a data pack prints, found in the stored answer (absent ones are left
-    out, never invented), in ``u`` (the JSON twin's: metric, the stored SI)."""
+# A figure's kind: how the page writes it in its units, and its SI unit in the JSON twin.
+_SI_UNIT = {"height": "m", "distance": "m", "mass": "kg", "deg": "deg", "count": ""}
+
+
+@dataclass(frozen=True)
+class Figure:
+    """One number (or word) of the data pack: ``value`` as stored (SI for a number),
+    ``kind`` says how it is written (``text``, ``height``, ``distance``, ``mass``, ``deg``,
+    ``count``) and ``suffix`` what follows it ("AGL", "true")."""
+
+    label: str
+    value: Any
+    kind: str = "text"
+    suffix: str = ""
+    digits: int = 0
+
+    def shown(self, u: Units) -> str | None:
+        """The page's words in ``u`` (None for an absent value)."""
+        if self.kind == "text":
+            return str(self.value) if self.value else None
+        if not _is_number(self.value):
+            return None
+        if self.kind in ("deg", "count"):
+            unit = f"{_SI_UNIT[self.kind]} {self.suffix}".strip()
+            return _number(self.value, unit, self.digits)
+        say: Callable[[Any], str] = getattr(u, self.kind)
+        return f"{say(self.value)} {self.suffix}".strip()
+
+    def twin(self) -> dict[str, Any] | None:
+        """The JSON twin's entry: SI with its unit named (docs/api.md), None when absent."""
+        if self.kind == "text":
+            return {"label": self.label, "value": str(self.value)} if self.value else None
+        if not _is_number(self.value):
+            return None
+        unit = _SI_UNIT[self.kind]
+        digits = self.digits if self.kind in ("deg", "count") else max(self.digits, 1)
+        words = " ".join(p for p in (f"{self.value:,.{digits}f}", unit, self.suffix) if p)
+        return {"label": self.label, "value": words, "si": float(self.value), "unit": unit}
+
+
+def figure_list(row: AssessmentRow) -> list[Figure]:
+    """The numbers a data pack prints, found in the stored answer and inputs (absent ones
+    are left out by :meth:`Figure.shown` and :meth:`Figure.twin`, never invented)."""
     answer = row.answer
     plan = row.input
     drift = answer.get("drift") or {}
     ballistic = answer.get("ballistic") or {}
     mean = drift.get("mean_landing") or {}
     site, flight = plan.get("site", {}), plan.get("flight", {})
-    candidates: list[tuple[str, str | None]] = [
-        ("Site", site.get("name")),
-        ("Site elevation", _given(site.get("elevation_m"), u.height, "AMSL")),
-        ("Rocket", plan.get("rocket", {}).get("name")),
-        ("Dry mass", _given(plan.get("rocket", {}).get("dry_mass_kg"), u.mass)),
-        ("Apogee", _given(flight.get("apogee_m_agl"), u.height, "AGL")),
-        ("Main deploys at", _given(flight.get("main_deploy_m_agl"), u.height, "AGL")),
-        ("Launch angle", _number(flight.get("launch_angle_deg"), "deg", 1)),
-        ("Launch time", row.launch_time),
-        ("Wind source", row.wind_source),
-        ("Wind valid", _validity(row)),
-        ("Monte Carlo samples", _number(drift.get("samples"), "")),
-        ("Seed", str(row.seed)),
-        ("Model version", row.model_version),
-        ("Mean landing range", _given(mean.get("range_m"), u.distance)),
-        ("Mean landing bearing", _number(mean.get("bearing_deg"), "deg true")),
-        ("Ballistic expected range", _given(ballistic.get("expected_range_m"), u.distance)),
-        ("Ballistic maximum range", _given(ballistic.get("max_range_m"), u.distance)),
-        ("Ballistic method", ballistic.get("method")),
-        ("Model decision", (row.model_status or "").replace("_", " ").upper() or None),
-        *_member_figures(drift, u),
+    rocket = plan.get("rocket", {})
+    return [
+        Figure("Site", site.get("name")),
+        Figure("Site elevation", site.get("elevation_m"), "height", "AMSL"),
+        Figure("Rocket", rocket.get("name")),
+        Figure("Dry mass", rocket.get("dry_mass_kg"), "mass", digits=2),
+        Figure("Apogee", flight.get("apogee_m_agl"), "height", "AGL"),
+        Figure("Main deploys at", flight.get("main_deploy_m_agl"), "height", "AGL"),
+        Figure("Launch angle", flight.get("launch_angle_deg"), "deg", digits=1),
+        Figure("Launch time", row.launch_time),
+        Figure("Wind source", row.wind_source),
+        Figure("Wind valid", _validity(row)),
+        Figure("Monte Carlo samples", drift.get("samples"), "count"),
+        Figure("Seed", str(row.seed)),
+        Figure("Model version", row.model_version),
+        Figure("Mean landing range", mean.get("range_m"), "distance"),
+        Figure("Mean landing bearing", mean.get("bearing_deg"), "deg", "true"),
+        Figure("Ballistic expected range", ballistic.get("expected_range_m"), "distance"),
+        Figure("Ballistic maximum range", ballistic.get("max_range_m"), "distance"),
+        Figure("Ballistic method", ballistic.get("method")),
+        Figure("Model decision", (row.model_status or "").replace("_", " ").upper() or None),
+        *_member_figures(drift),
     ]
-    return [{"label": k, "value": v} for k, v in candidates if v]
 
 
-def _member_figures(drift: dict[str, Any], u: Units) -> list[tuple[str, str | None]]:
+def _figures(row: AssessmentRow, u: Units) -> list[dict[str, str]]:
+    """The page's figures in ``u``."""
+    shown = ((f.label, f.shown(u)) for f in figure_list(row))
+    return [{"label": k, "value": v} for k, v in shown if v]
+
+
+def figures_si(row: AssessmentRow) -> list[dict[str, Any]]:
+    """The JSON twin's figures: SI, each number with its unit named (``si``, ``unit``)."""
+    return [t for t in (f.twin() for f in figure_list(row)) if t is not None]
+
+
+def _member_figures(drift: dict[str, Any]) -> list[Figure]:
     """A run with wind members (docs/ensembles.md): how many, their spread, disagreement."""
     members = drift.get("members")
     if not isinstance(members, list) or not members:
         return []
     labels = ", ".join(str(m.get("label")) for m in members[:10] if isinstance(m, dict))
     more = f" and {len(members) - 10} more" if len(members) > 10 else ""
-    spread = _given(drift.get("member_spread_m"), u.height)
-    small = _given(drift.get("small_scale_spread_m"), u.height)
     return [
-        ("Wind members", f"{len(members)} ({labels}{more})"),
-        ("Member spread", f"{spread} beside a small-scale spread of {small}" if spread else None),
-        ("Forecasts disagree", "yes" if drift.get("forecast_disagreement") else "no"),
+        Figure("Wind members", f"{len(members)} ({labels}{more})"),
+        Figure("Member spread", drift.get("member_spread_m"), "height"),
+        Figure("Small-scale spread", drift.get("small_scale_spread_m"), "height"),
+        Figure("Forecasts disagree", "yes" if drift.get("forecast_disagreement") else "no"),
     ]
 
 
@@ -160,17 +207,25 @@ def not_found_page(request: Request, exc: NotFound) -> Response:
     return render(request, "error.html", context, 404)
 
 
-@router.get("/assessments/{assessment_id}/datapack.json")
-def datapack_json(assessment_id: str, request: Request, store: StoreDep) -> Response:
-    return datapack_page(assessment_id, request, store)
-
-
-@router.get("/assessments/{assessment_id}/datapack", response_class=HTMLResponse)
-def datapack_page(assessment_id: str, request: Request, store: StoreDep) -> Response:
+def page_or_404(request: Request, make: Callable[[], Response]) -> Response:
+    """``make()``'s page, or the 404 page when what it shows does not exist (a JSON twin
+    keeps the API's JSON 404)."""
     try:
-        data = datapack_data(store, assessment_id)
+        return make()
     except NotFound as exc:
         return not_found_page(request, exc)
+
+
+@router.get("/assessments/{assessment_id}/datapack.json")
+@router.get("/assessments/{assessment_id}/datapack", response_class=HTMLResponse)
+def datapack_page(assessment_id: str, request: Request, store: StoreDep) -> Response:
+    """The data pack in the browser's units; ``.json`` (or Accept: application/json) is its
+    twin, SI."""
+    return page_or_404(request, partial(_datapack_page, assessment_id, request, store))
+
+
+def _datapack_page(assessment_id: str, request: Request, store: Store) -> Response:
+    data = datapack_data(store, assessment_id)
     answer = data["assessment"]["answer"]
     u = unitsys.for_request(request)
     row = service.require_assessment(store, assessment_id)

@@ -23,6 +23,7 @@ from app.services import error_profiles
 from app.services import landings as landings_service
 from app.services import plans as service
 from app.store import Store
+from app.web import unitsys
 from app.web.auth import check_page_write, render_form_page
 from app.web.deps import SettingsDep, StoreDep
 from app.web.plan_pages import _plan_page, _text
@@ -96,10 +97,11 @@ def _calibration_page(
     end = calibration_service.parse_moment(query.get("to"), "to", end_of_day=True)
     result = calibration_service.calibration(store, query.get("site") or None, start, end)
     data = result.model_dump(mode="json", by_alias=True)
+    units = unitsys.for_request(request)  # the figures speak the page's units
     figures = {
         "reliability": plots.reliability_figure(result),
-        "site": plots.landings_site_figure(result),
-        "misses": plots.misses_figure(result),
+        "site": plots.landings_site_figure(result, units),
+        "misses": plots.misses_figure(result, units),
     }
     profiles = [error_profiles.profile_out(p).model_dump() for p in store.list_error_profiles()]
     context = {

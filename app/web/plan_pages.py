@@ -30,7 +30,7 @@ from app.services import wind as wind_service
 from app.store import Conflict, PlanRow, Store
 from app.web import datapack_page, datetimes, forms, unitsys
 from app.web.auth import PageLogin, check_page_write, render_form_page
-from app.web.datapack_page import not_found_page
+from app.web.datapack_page import page_or_404
 from app.web.deps import RunnerDep, SettingsDep, StoreDep, check_sample_cap, motors_for, profiled
 from app.web.respond import respond
 
@@ -193,10 +193,7 @@ def plan_json(plan_id: str, request: Request, store: StoreDep) -> Response:
 
 @router.get("/plans/{plan_id}", response_class=HTMLResponse)
 def plan_page(plan_id: str, request: Request, store: StoreDep) -> Response:
-    try:
-        return _plan_page(request, store, plan_id)
-    except NotFound as exc:
-        return not_found_page(request, exc)
+    return page_or_404(request, partial(_plan_page, request, store, plan_id))
 
 
 def _wind_from_form(form: FormData) -> Wind:

@@ -22,9 +22,12 @@ from app.errors import FieldError, NotFound, PlanError, validate
 from app.formats.archive import Archive
 from app.schemas.plan import Plan
 from app.services import archives, season
+from app.web import unitsys
 from app.web.auth import check_page_write, render_form_page
 from app.web.deps import SettingsDep, StoreDep, check_sample_cap
+from app.web.job_pages import cancel_and_return
 from app.web.results import features_local
+from app.web.unitsys import Units
 
 router = APIRouter(include_in_schema=False)
 MONTHS = ["Jan", "Feb", "Mar", "Apr", "May", "Jun", "Jul", "Aug", "Sep", "Oct", "Nov", "Dec"]
@@ -43,7 +46,8 @@ def heatmap_figure(answer: dict[str, Any], local: bool = False) -> plots.Figure:
         for cell in month.get(rows, []):
             i, j = month["month"] - 1, cell[key]
             z[i][j] = round(cell["go"] / cell["n"], 4) if cell["n"] else None
-            causes = ", ".join(f"{k} {v}" for k, v in cell["causes"].items()) or "none"
+            causes = ", ".join(f"{k.replace('_', ' ')} {v}" for k, v in cell["causes"].items())
+            causes = causes or "none"
             text[i][j] = (
                 f"{cell['go']} go, {cell['judgement']} judgement, {cell['no_go']} no go of "
                 f"{cell['n']}; causes: {causes}"
@@ -84,22 +88,30 @@ def heatmap_figure(answer: dict[str, Any], local: bool = False) -> plots.Figure:
     }
 
 
-def landings_figure(answer: dict[str, Any], features: list[plots.FeatureLocal]) -> plots.Figure:
-    """Each month's hours' mean landings and their 95 % ellipse, over the site features."""
-    data: list[dict[str, Any]] = list(plots.feature_traces_local(features, plots.METRES))
+def landings_figure(
+    answer: dict[str, Any], features: list[plots.FeatureLocal], units: Units | None = None
+) -> plots.Figure:
+    """Each month's hours' mean landings and their 95 % ellipse, over the site features,
+    east and north of the pad in ``units``' far unit (mi or km, as the zones plot; metric
+    without one)."""
+    scale = plots.scale_for(units)
+    far = scale.far_si
+    data: list[dict[str, Any]] = list(plots.feature_traces_local(features, scale))
     for month in answer["months"]:
         landing = month.get("landing")
         if not landing:
             continue
         colour = MONTH_COLOURS[month["month"] - 1]
         name = MONTHS[month["month"] - 1]
-        pts = np.array(landing["points"], dtype=float)
+        pts = np.array(landing["points"], dtype=float).reshape(-1, 2) / far
         data.append(
             {
                 "type": "scatter",
                 "mode": "markers",
-                "x": pts[:, 0].tolist(),
-                "y": pts[:, 1].tolist(),
+                "x": np.round(pts[:, 0], 4).tolist(),
+                "y": np.round(pts[:, 1], 4).tolist(),
+                "hovertemplate": f"{name}: %{{x:.2f}} {scale.far} E, %{{y:.2f}} {scale.far} N"
+                "<extra></extra>",
                 "name": f"{name} ({landing['n']} hours)",
                 "legendgroup": name,
                 "marker": {"size": 4, "color": colour, "opacity": 0.5},
@@ -118,8 +130,8 @@ def landings_figure(answer: dict[str, Any], features: list[plots.FeatureLocal]) 
                 {
                     "type": "scatter",
                     "mode": "lines",
-                    "x": np.round(east, 1).tolist(),
-                    "y": np.round(north, 1).tolist(),
+                    "x": np.round(east / far, 4).tolist(),
+                    "y": np.round(north / far, 4).tolist(),
                     "name": f"{name} 95 %",
                     "legendgroup": name,
                     "showlegend": False,
@@ -140,9 +152,9 @@ def landings_figure(answer: dict[str, Any], features: list[plots.FeatureLocal]) 
         "data": data,
         "layout": plots._layout(
             "Mean landing of each hour, by month, with the 95 % region",
-            xaxis={"title": {"text": "east (m)"}},
-            yaxis={"title": {"text": "north (m)"}, "scaleanchor": "x"},
-            annotations=plots.site_marks(features, plots.METRES),
+            xaxis={"title": {"text": f"east ({scale.far})"}},
+            yaxis={"title": {"text": f"north ({scale.far})"}, "scaleanchor": "x"},
+            annotations=plots.site_marks(features, scale),
         ),
         "config": {"displaylogo": False, "responsive": True},
     }
@@ -247,7 +259,7 @@ def season_job_page(request: Request, job_id: str, store: StoreDep) -> Response:
             figures["heat_local"] = heatmap_figure(answer, local=True)
         plan_data = row.inputs.get("plan")
         features = features_local(Plan.model_validate(plan_data)) if plan_data else []
-        figures["landings"] = landings_figure(answer, features)
+        figures["landings"] = landings_figure(answer, features, unitsys.for_request(request))
     site = (row.inputs.get("plan") or {}).get("site") or {}
     context = {
         "job": row,
@@ -261,8 +273,4 @@ def season_job_page(request: Request, job_id: str, store: StoreDep) -> Response:
 
 @router.post("/season/{job_id}/cancel", response_class=HTMLResponse)
 async def season_cancel(request: Request, job_id: str, store: StoreDep) -> Response:
-    form = await request.form()
-    check_page_write(request, form)
-    if await run_in_threadpool(store.cancel_job, job_id) is None:
-        raise NotFound(f"no job {job_id}")
-    return RedirectResponse(f"/season/{job_id}", 303)
+    return await cancel_and_return(request, store, job_id, f"/season/{job_id}")

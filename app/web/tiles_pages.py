@@ -26,6 +26,7 @@ from app.store import Store
 from app.web.api.season import job_out
 from app.web.auth import ApiWrite, check_page_write, render_form_page
 from app.web.deps import SettingsDep, StoreDep
+from app.web.job_pages import cancel_and_return
 from app.web.tile_jobs import TileJobs
 
 router = APIRouter()
@@ -173,8 +174,4 @@ def tiles_job_page(request: Request, job_id: str, store: StoreDep) -> Response:
 
 @router.post("/tiles/jobs/{job_id}/cancel", response_class=HTMLResponse, include_in_schema=False)
 async def tiles_job_cancel(request: Request, job_id: str, store: StoreDep) -> Response:
-    form = await request.form()
-    check_page_write(request, form)
-    if await run_in_threadpool(store.cancel_job, job_id) is None:
-        raise NotFound(f"no job {job_id}")
-    return RedirectResponse(f"/tiles/jobs/{job_id}", 303)
+    return await cancel_and_return(request, store, job_id, f"/tiles/jobs/{job_id}")

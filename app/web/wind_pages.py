@@ -26,13 +26,15 @@ from app.schemas.window import WindowAnswer
 from app.services import wind as wind_service
 from app.services import window as window_service
 from app.store import Store
-from app.web import datetimes
+from app.units import MPH
+from app.web import datetimes, unitsys
 from app.web.api.wind import ForecastAnswer, forecast_transport, read_upload
 from app.web.api.window import assess_hours, forecast_hours, sky_hours
 from app.web.auth import check_page_write, render_form_page
 from app.web.deps import RunnerDep, SettingsDep, StoreDep, check_sample_cap, motor_lookup, profiled
 from app.web.respond import respond, wants_json
 from app.web.results import features_local
+from app.web.unitsys import Units
 
 router = APIRouter(tags=["pages"])
 
@@ -67,39 +69,51 @@ def parse_page_data(wind: Wind | None = None) -> dict[str, Any]:
 
 
 def window_figures(
-    answer: WindowAnswer, features: Sequence[plots.FeatureLocal] = ()
+    answer: WindowAnswer, features: Sequence[plots.FeatureLocal] = (), units: Units | None = None
 ) -> dict[str, Any]:
     """Plotly figure dicts: the surface wind against its limit, and the landings and green
-    zones of each hour on the zones plot (km east / north of the launch site), over the
-    site's features (``results.features_local``), so the RSO sees which hours' green zone
-    stays inside the land with permission."""
+    zones of each hour on the zones plot (east / north of the launch site), over the site's
+    features (``results.features_local``), so the RSO sees which hours' green zone stays
+    inside the land with permission. In ``units`` (the page's; metric without one): the
+    surface wind in mph or m/s, the plot in mi or km."""
+    u = units or Units("metric")
+    scale = plots.scale_for(u)
+    wind_si = MPH if u.us else 1.0  # m/s in one unit of the surface wind shown
+    word = u.surface_wind_unit
     times = [h.time.strftime("%H:%M") for h in answer.hours]
-    mph = [h.surface_wind.speed_mph for h in answer.hours]
+    speeds = [
+        None
+        if h.surface_wind.speed_mph is None
+        else round(h.surface_wind.speed_mph * MPH / wind_si, 2)
+        for h in answer.hours
+    ]
+    limit = answer.surface_wind_limit_mph * MPH / wind_si
+    limit_words = u.surface_wind(answer.surface_wind_limit_mph * MPH, 0 if u.us else 1)
     colours = [STATUS_COLOURS[h.status] for h in answer.hours]
     timeline = {
         "data": [
             {
                 "type": "bar",
                 "x": times,
-                "y": mph,
+                "y": speeds,
                 "marker": {"color": colours},
-                "name": "surface wind (mph)",
+                "name": f"surface wind ({word})",
                 "text": [STATUS_WORDS[h.status] for h in answer.hours],
-                "hovertemplate": "%{x} UTC: %{y:.1f} mph, %{text}<extra></extra>",
+                "hovertemplate": f"%{{x}} UTC: %{{y:.1f}} {word}, %{{text}}<extra></extra>",
             },
             {
                 "type": "scatter",
                 "mode": "lines",
                 "x": times,
-                "y": [answer.surface_wind_limit_mph] * len(times),
+                "y": [round(limit, 2)] * len(times),
                 "line": {"color": "#c62828", "dash": "dash"},
-                "name": f"{answer.surface_wind_limit_mph:g} mph limit",
+                "name": f"{limit_words} limit",
             },
         ],
         "layout": {
             "title": {"text": "Surface wind and status per hour (UTC)"},
             "xaxis": {"title": {"text": "hour (UTC)"}, "type": "category"},
-            "yaxis": {"title": {"text": "surface wind (mph)"}, "rangemode": "tozero"},
+            "yaxis": {"title": {"text": f"surface wind ({word})"}, "rangemode": "tozero"},
             "legend": {"orientation": "h"},
             "margin": {"t": 50, "r": 20, "b": 50, "l": 60},
         },
@@ -114,8 +128,8 @@ def window_figures(
             {
                 "type": "scatter",
                 "mode": "lines",
-                "x": [round(p[0] / 1000, 4) for p in ring],
-                "y": [round(p[1] / 1000, 4) for p in ring],
+                "x": [round(p[0] / scale.far_si, 4) for p in ring],
+                "y": [round(p[1] / scale.far_si, 4) for p in ring],
                 "line": {"color": STATUS_COLOURS[hour.status], "width": 1},
                 "name": f"green {hour.time:%H:%M}",
                 "legendgroup": "green",
@@ -128,8 +142,10 @@ def window_figures(
         {
             "type": "scatter",
             "mode": "lines+markers+text",
-            "x": [round(h.mean_landing.east_m / 1000, 4) for h in landed if h.mean_landing],
-            "y": [round(h.mean_landing.north_m / 1000, 4) for h in landed if h.mean_landing],
+            "x": [round(h.mean_landing.east_m / scale.far_si, 4) for h in landed if h.mean_landing],
+            "y": [
+                round(h.mean_landing.north_m / scale.far_si, 4) for h in landed if h.mean_landing
+            ],
             "text": [f"{h.time:%H}" for h in landed],
             "textposition": "top center",
             "marker": {"color": [STATUS_COLOURS[h.status] for h in landed], "size": 9},
@@ -137,7 +153,7 @@ def window_figures(
             "name": "mean landing point by hour (UTC)",
         }
     )
-    traces.extend(member_tracks(answer))
+    traces.extend(member_tracks(answer, scale, u))
     traces.append(
         {
             "type": "scatter",
@@ -150,21 +166,21 @@ def window_figures(
     )
     x_range, y_range = _frame(traces)
     zones = {
-        "data": plots.feature_traces_local(features) + traces,
+        "data": plots.feature_traces_local(features, scale) + traces,
         "layout": {
             "title": {"text": "Green zone and mean landing point through the day"},
             # framed on the site and the day's green zones (features may reach far out:
             # zoom out to see them all)
-            "xaxis": {"title": {"text": "km east"}, "zeroline": True, "range": x_range},
+            "xaxis": {"title": {"text": f"{scale.far} east"}, "zeroline": True, "range": x_range},
             "yaxis": {
-                "title": {"text": "km north"},
+                "title": {"text": f"{scale.far} north"},
                 "scaleanchor": "x",
                 "zeroline": True,
                 "range": y_range,
             },
             "legend": {"orientation": "h"},
             "margin": {"t": 50, "r": 20, "b": 50, "l": 60},
-            "annotations": plots.site_marks(features),  # nearest features' names, north
+            "annotations": plots.site_marks(features, scale),  # nearest features, north
         },
         "config": {"displaylogo": False, "responsive": True},
     }
@@ -174,13 +190,18 @@ def window_figures(
 TRACK_COLOURS = ("#1f77b4", "#9467bd", "#e377c2", "#17becf", "#bcbd22", "#8c564b", "#7f7f7f")
 
 
-def member_tracks(answer: WindowAnswer) -> list[dict[str, Any]]:
+def member_tracks(
+    answer: WindowAnswer, scale: plots.Scale = plots.METRIC, units: Units | None = None
+) -> list[dict[str, Any]]:
     """One landing track per model (member group) across the hours: its mean landing at
-    each hour (km east / north), labelled with the hour; none without members."""
+    each hour (east / north in ``scale``'s far unit, km by default), labelled with the hour
+    and the group's spread in ``units``; none without members."""
+    u = units or Units("metric")
     names: dict[str, None] = {}
     for hour in answer.hours:
         for g in hour.member_groups or []:
             names.setdefault(g.group, None)
+    far = scale.far_si
     tracks = []
     for i, name in enumerate(names):
         points = [
@@ -193,10 +214,10 @@ def member_tracks(answer: WindowAnswer) -> list[dict[str, Any]]:
             {
                 "type": "scatter",
                 "mode": "lines+markers",
-                "x": [round(g.mean_landing.east_m / 1000, 4) for _, g in points if g.mean_landing],
-                "y": [round(g.mean_landing.north_m / 1000, 4) for _, g in points if g.mean_landing],
+                "x": [round(g.mean_landing.east_m / far, 4) for _, g in points if g.mean_landing],
+                "y": [round(g.mean_landing.north_m / far, 4) for _, g in points if g.mean_landing],
                 "text": [
-                    f"{h.time:%H:%M} UTC, {g.members} members, spread {g.spread_m:,.0f} m"
+                    f"{h.time:%H:%M} UTC, {g.members} members, spread {u.height(g.spread_m)}"
                     for h, g in points
                 ],
                 "hovertemplate": f"{name}: %{{text}}<extra></extra>",
@@ -210,17 +231,20 @@ def member_tracks(answer: WindowAnswer) -> list[dict[str, Any]]:
 
 
 def _frame(traces: Sequence[Mapping[str, Any]]) -> tuple[list[float], list[float]]:
-    """Axis ranges (km) around the given traces and the site, padded by a quarter."""
+    """Axis ranges (the traces' far unit) around the given traces and the site, padded by
+    a quarter (at least 0.5 of the unit)."""
     xs = [0.0] + [float(x) for t in traces for x in t.get("x", []) if x is not None]
     ys = [0.0] + [float(y) for t in traces for y in t.get("y", []) if y is not None]
     pad = max(0.5, 0.25 * max(max(xs) - min(xs), max(ys) - min(ys)))
     return [min(xs) - pad, max(xs) + pad], [min(ys) - pad, max(ys) + pad]
 
 
-def window_page_data(answer: WindowAnswer, plan: Plan) -> dict[str, Any]:
+def window_page_data(
+    answer: WindowAnswer, plan: Plan, units: Units | None = None
+) -> dict[str, Any]:
     return {
         "window": answer.model_dump(mode="json"),
-        "figures": window_figures(answer, features_local(plan)),
+        "figures": window_figures(answer, features_local(plan), units),
         "warnings": window_warnings(answer),
     }
 
@@ -263,10 +287,12 @@ def _page(
     data: dict[str, Any],
     form: dict[str, str],
     errors: list[FieldError] | None = None,
+    units: Units | None = None,
 ) -> Response:
     status = 422 if errors else 200
     context = {
         **data,
+        **({"u": units} if units is not None else {}),
         "form": form,
         "errors": [e.as_dict() for e in errors or []],
         "error_fields": {e.field for e in errors or []},
@@ -387,7 +413,15 @@ async def window_form(request: Request, settings: SettingsDep, runner: RunnerDep
     except ServiceUnavailable as exc:
         error = FieldError("service", str(exc))
         return _page(request, "wind_window.html", {"window": None}, echo, [error])
-    return _page(request, "wind_window.html", window_page_data(answer, plan), echo)
+    # The page's unit system: the footer's switch just pressed (its ``units`` field, kept
+    # for the browser), else the cookie, else RSO_UNITS.
+    choice = form.get("units")
+    units = unitsys.chosen(request, settings.units, choice if isinstance(choice, str) else None)
+    data = window_page_data(answer, plan, units)
+    response = _page(request, "wind_window.html", data, echo, units=units)
+    if choice in unitsys.SYSTEMS:
+        unitsys.remember(response, units)
+    return response
 
 
 def _hours_from(text: str) -> list[tuple[datetime, Wind]]:

@@ -13,7 +13,8 @@ from typing import Any
 import pytest
 from fastapi.testclient import TestClient
 
-from app.units import FT, KT
+from app.quantities import FT_LBF
+from app.units import FT, MPH
 from tests.whole_flight_plans import k450_plan
 
 DWELLING_M = 1_500.0
@@ -98,7 +99,7 @@ def test_the_recovery_outcomes_with_their_probabilities(answer_and_pages: dict[s
     for row, mode in zip(rows, modes, strict=True):
         assert f"{mode['probability'] * 100:,.1f} %" in row
         assert f"{mode['impact_speed_ms'] / FT:,.1f} ft/s" in row
-        assert f"{mode['impact_energy_j']:,.0f} J" in row
+        assert f"{mode['impact_energy_j'] / FT_LBF:,.0f} ft·lbf" in row
     assert "95.0 %" in rows[0] and "1.0 %" in rows[3]  # 1 - 2 - 2 - 1 %, the defaults
 
 
@@ -112,7 +113,7 @@ def test_the_limits_over_every_azimuth(answer_and_pages: dict[str, Any]) -> None
         cells = row.split()
         assert cells[0] == f"{a['azimuth_deg']:03.0f}°"
         assert cells[1] == f"{a['max_launch_angle_deg']:,.1f}°"
-        assert f"{a['max_surface_wind_ms'] / KT:,.1f} kt" in row
+        assert f"{a['max_surface_wind_ms'] / MPH:,.1f} mph" in row
     # The worst: upwind of the west wind (docs/ballistic-limits.md), said above the table.
     assert limits["worst_azimuth_deg"] == 270.0
     worst = re.search(r'id="azimuth-worst">(.*?)</p>', page, re.S)
@@ -122,7 +123,7 @@ def test_the_limits_over_every_azimuth(answer_and_pages: dict[str, Any]) -> None
         f"leaning toward 270° true, a launch angle of at most {limits['max_launch_angle_deg']:.1f}°"
         in words
     )
-    assert f"the surface wind at most {limits['max_surface_wind_ms'] / KT:.1f} kt" in words
+    assert f"the surface wind at most {limits['max_surface_wind_ms'] / MPH:.1f} mph" in words
     smallest = min(a["max_launch_angle_deg"] for a in limits["azimuths"])
     assert limits["max_launch_angle_deg"] == smallest
     marked = [r for r in rows if r.strip().endswith("worst")]
@@ -144,17 +145,28 @@ def test_the_data_pack_shows_the_whole_flight(client: TestClient) -> None:
     r = client.post(f"/api/v1/plans/{plan_id}/assessments", json={"wind": wind})
     assert r.status_code == 201, r.text
     stored = r.json()["answer"]
+    client.cookies.set("rso_units", "metric")
     pack = html.unescape(client.get(f"/assessments/{r.json()['id']}/datapack").text)
     flight = stored["drift"]["flight"]
     table = _section(pack, "flight-table")
-    assert f"{flight['nominal_apogee_m_agl']:,.0f} m" in table  # metric, as the pack
+    assert f"{flight['nominal_apogee_m_agl']:,.0f} m" in table  # metric, as the page asked
     assert f"{flight['static_margin_burnout_cal']:,.2f} cal" in table
     rows = _rows(_section(pack, "failure-modes-table"))
     assert len(rows) == 4 and "no recovery" in rows[3]
+    modes = stored["drift"]["failure_modes"]
+    assert f"{modes[0]['impact_energy_j']:,.0f} J" in rows[0]
     limits = stored["ballistic"]["azimuth_limits"]
     assert "nearest dwelling at 1.50 km" in pack
     assert len(_rows(_section(pack, "azimuth-limits-table"))) == len(limits["azimuths"])
     assert f"{limits['max_surface_wind_ms']:.1f} m/s</strong>" in pack
+    # The same pack in US units: the flight tables too (they were metric only before).
+    client.cookies.set("rso_units", "us")
+    us = html.unescape(client.get(f"/assessments/{r.json()['id']}/datapack").text)
+    assert f"{flight['nominal_apogee_m_agl'] / FT:,.0f} ft" in _section(us, "flight-table")
+    us_rows = _rows(_section(us, "failure-modes-table"))
+    assert f"{modes[0]['impact_energy_j'] / FT_LBF:,.0f} ft·lbf" in us_rows[0]
+    assert "nearest dwelling at 0.93 mi" in us
+    assert f"{limits['max_surface_wind_ms'] / MPH:.1f} mph</strong>" in us
 
 
 def test_the_inputs_say_what_the_flight_was_flown_with(answer_and_pages: dict[str, Any]) -> None:
