@@ -3,7 +3,10 @@
 from __future__ import annotations
 
 import asyncio
+from collections.abc import Callable
 from datetime import date, datetime
+from functools import partial
+from typing import Any, TypeVar
 
 import httpx
 from fastapi import APIRouter, Request
@@ -20,6 +23,7 @@ from app.web.deps import RunnerDep, SettingsDep, check_sample_cap, motor_lookup,
 from app.web.runner import ClientRunner
 
 router = APIRouter(prefix="/api/v1", tags=["window"])
+T = TypeVar("T")
 
 
 @router.post("/window", response_model=WindowAnswer, responses=UNREACHABLE)
@@ -98,17 +102,8 @@ async def forecast_hours(
 ) -> list[tuple[datetime, Wind]]:
     """The site's forecast of ``day`` from ``settings.forecast_url`` (off the event loop);
     ``models`` or ``ensemble`` (``settings.ensemble_url``) give each hour members."""
-    return await run_in_threadpool(
-        service.forecast_hours,
-        plan,
-        day,
-        base_url=settings.forecast_url,
-        timeout_s=settings.forecast_timeout_s,
-        transport=transport,
-        models=models,
-        ensemble=ensemble,
-        ensemble_url=settings.ensemble_url,
-    )
+    extra = {"models": models, "ensemble": ensemble, "ensemble_url": settings.ensemble_url}
+    return await _fetched(service.forecast_hours, plan, day, settings, transport, **extra)
 
 
 async def sky_hours(
@@ -118,11 +113,26 @@ async def sky_hours(
     weather block or no day is given), off the event loop."""
     if day is None:
         return {}
-    return await run_in_threadpool(
-        service.sky_hours,
+    return await _fetched(service.sky_hours, plan, day, settings, transport)
+
+
+async def _fetched(
+    fetch: Callable[..., T],
+    plan: Plan,
+    day: date,
+    settings: Settings,
+    transport: httpx.BaseTransport | None,
+    **extra: Any,
+) -> T:
+    """``fetch(plan, day, ...)`` (a forecast reader of app/services/window) with the
+    forecast service's address and timeout, off the event loop."""
+    call = partial(
+        fetch,
         plan,
         day,
         base_url=settings.forecast_url,
         timeout_s=settings.forecast_timeout_s,
         transport=transport,
+        **extra,
     )
+    return await run_in_threadpool(call)
