@@ -11,6 +11,7 @@ with matplotlib's object API (no pyplot), as app/services/datapack_pdf.py draws 
 from __future__ import annotations
 
 import math
+import textwrap
 from typing import Any
 
 from matplotlib.figure import Figure
@@ -98,6 +99,26 @@ def flight_rows(flight: dict[str, Any], samples: Any, u: Units) -> list[list[str
             "–",
         ],
     ]
+
+
+def dispersion_words(dispersion: dict[str, Any], u: Units) -> str:
+    """The 1σ dispersions flown, as the results page says them ("impulse 3 %, main deploy
+    33 ft"): each plan key's unit suffix read, a length in ``u``."""
+    parts = []
+    for key, value in sorted(dispersion.items()):
+        if not _is_number(value):
+            continue
+        if key.endswith("_percent"):
+            parts.append(f"{key[:-8].replace('_', ' ')} {value:g} %")
+        elif key.endswith("_deg"):
+            parts.append(f"{key[:-4].replace('_', ' ')} {value:g}°")
+        elif key.endswith("_s"):
+            parts.append(f"{key[:-2].replace('_', ' ')} {value:g} s")
+        elif key.endswith("_m"):
+            parts.append(f"{key[:-2].replace('_', ' ')} {u.height(value)}")
+        else:
+            parts.append(f"{key.replace('_', ' ')} {value:g}")
+    return ", ".join(parts)
 
 
 def outcome_rows(modes: list[dict[str, Any]], u: Units) -> list[list[str]]:
@@ -190,7 +211,11 @@ def page_flight(answer: dict[str, Any], u: Units, number: int) -> Figure | None:
         ax = fig.add_axes((0.05, top - 0.2, 0.9, 0.2))
         head = ["", "nominal flight", "Monte Carlo"]
         _table(ax, head, flight_rows(flight, drift.get("samples"), u), "The flight to apogee", 6.5)
-        top -= 0.24
+        spread = dispersion_words(flight.get("dispersion") or {}, u)
+        if spread:
+            words = textwrap.fill(f"Dispersions flown (1σ): {spread}.", 160)
+            fig.text(0.05, top - 0.215, words, fontsize=6.5, va="top")
+        top -= 0.26
     if isinstance(flight, dict) and modes:
         ax = fig.add_axes((0.05, top - 0.1, 0.9, 0.1))
         head = ["outcome", "probability", "mean landing", "farthest", "impact speed (max)"]

@@ -305,6 +305,8 @@ def test_the_pdf_has_the_whole_flight_in_each_system(
         assert u.energy(modes[0]["impact_energy_j"]) in one_line
         assert u.surface_wind(limits["max_surface_wind_ms"]) in one_line
         assert f"nearest dwelling at {u.far(1_500.0)}" in one_line
+        deploy = flight["dispersion"]["main_deploy_m"]
+        assert f"main deploy {u.height(deploy)}" in one_line and "impulse 3 %" in one_line
         other = METRIC_NUMBERS if system == "us" else US_NUMBERS
         assert not other.findall(one_line), other.findall(one_line)
         energy = re.compile(r"\d J(?![\w/])" if system == "us" else r"\d ft·lbf")
