@@ -68,3 +68,31 @@ def test_the_results_footer_switch_changes_every_number(server: str, desktop: Re
     page.wait_for_selector("#plot-zones .main-svg", timeout=PLOT_TIMEOUT_MS)
     assert _same_quantities(metric_text, _text(page), "us") == count
     page.context.clear_cookies()
+
+
+def test_the_window_footer_switch_redraws_the_figures(server: str, desktop: RecordedPage) -> None:
+    import json
+
+    from app.examples import example_plan
+
+    plan = example_plan()
+    plan["simulation"]["samples"] = 100
+    hours = [{"time": f"2026-06-13T{h:02d}:00:00Z", "wind": plan["wind"]} for h in (10, 11)]
+    page = desktop.page
+    page.context.clear_cookies()
+    page.goto(f"{server}/window")
+    page.fill("#window-plan", json.dumps(plan))
+    page.check("input[name=source][value=hours]")
+    page.fill("#window-hours", json.dumps({"hours": hours}))
+    _submit(page, "#window-form button.primary")
+    page.wait_for_selector("#plot-window-zones .main-svg", timeout=PLOT_TIMEOUT_MS)
+    us_text, us_axes = _text(page), _axis_titles(page)
+    assert "surface wind (mph)" in us_axes and "mi east" in us_axes, us_axes
+    with page.expect_navigation():
+        page.locator("#units-repost-button").click()
+    page.wait_for_selector("#plot-window-zones .main-svg", timeout=PLOT_TIMEOUT_MS)
+    metric_axes = _axis_titles(page)
+    assert "surface wind (m/s)" in metric_axes and "km east" in metric_axes, metric_axes
+    assert _same_quantities(us_text, _text(page), "metric") >= 4
+    desktop.screenshot("repost-window-metric-1366x768.png")
+    page.context.clear_cookies()
