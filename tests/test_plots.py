@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import copy
 import json
 import math
 from typing import Any
@@ -71,6 +72,7 @@ def test_zones_figure_draws_the_answer_in_km_with_equal_axes(answer: AssessAnswe
 
 def test_close_up_frames_the_landing_area(answer: AssessAnswer) -> None:
     fig = plots.zones_figure(answer)
+    before = copy.deepcopy(fig["layout"])
     close = plots.landing_close_up(fig)
     x0, x1 = close["layout"]["xaxis"]["range"]
     y0, y1 = close["layout"]["yaxis"]["range"]
@@ -80,7 +82,7 @@ def test_close_up_frames_the_landing_area(answer: AssessAnswer) -> None:
     assert x0 <= 0.0 <= x1 and y0 <= 0.0 <= y1  # the site stays in view
     assert answer.zones.red.radius_m is not None
     assert x1 - x0 < 2 * answer.zones.red.radius_m / 1000  # closer than the red zone
-    assert fig["layout"].get("xaxis", {}).get("range") is None  # the original is untouched
+    assert fig["layout"] == before  # the original is untouched
 
 
 def test_heading_line_breaks_where_it_wraps_through_north() -> None:
@@ -230,7 +232,8 @@ def test_the_nearest_six_features_are_labelled_where_they_come_nearest(
     assert (house_2["x"], house_2["y"]) == pytest.approx(expected, abs=1e-4)
     # the parcel's label at its nearest edge, not over the launch site it holds
     assert (labels[0]["x"], labels[0]["y"]) == (0.0, -0.2)
-    assert all(a["xref"] == "x" and a["yref"] == "y" and not a["showarrow"] for a in labels)
+    # written beside their points or joined to them by a leader line: x and y are the point
+    assert all(a["xref"] == "x" and a["yref"] == "y" for a in labels)
 
 
 def test_the_close_up_labels_the_features_nearest_its_mean_landing(answer: AssessAnswer) -> None:

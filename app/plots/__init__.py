@@ -13,32 +13,13 @@ tile map), :mod:`~app.plots.profiles` (wind, descent, range) and
 
 from __future__ import annotations
 
-from app.plots.base import (
-    CONFIG,
-    FEATURE_STYLE,
-    FONT,
-    FOOTPRINT_COLOURS,
-    METRES,
-    METRIC,
-    US,
-    ZONE_COLOURS,
-    ZONE_FILLS,
-    FeatureLocal,
-    Figure,
-    FloatArray,
-    Json,
-    Scale,
-    _axis,
-    _layout,
-    _round,
-    circle_xy,
-    ellipse_xy,
-    exterior,
-    scale_for,
-)
+# The names the pages, the CLI and the tests use as ``plots.<name>``; everything else is
+# imported from its module (app.plots.base, .zones, .marks, ...).
+from app.plots.base import METRES, FeatureLocal, Figure, _layout, circle_xy, ellipse_xy
 from app.plots.calibration import landings_site_figure, misses_figure, reliability_figure
-from app.plots.mapview import map_figure, zoom_for
-from app.plots.marks import feature_labels, nearest_features, north_arrow, site_marks, wind_arrows
+from app.plots.closeup import landing_close_up
+from app.plots.mapview import map_figure
+from app.plots.marks import site_marks
 from app.plots.profiles import (
     _break_wraps,
     add_member_profiles,
@@ -46,58 +27,26 @@ from app.plots.profiles import (
     range_figure,
     wind_figures,
 )
-from app.plots.zones import (
-    CLOSE_UP_ROLES,
-    feature_traces_local,
-    landing_close_up,
-    member_means_traces,
-    waiver_trace_local,
-    zone_outlines,
-    zones_figure,
-)
+from app.plots.zones import feature_traces_local, zones_figure
 
 __all__ = [
-    "CLOSE_UP_ROLES",
-    "CONFIG",
-    "FEATURE_STYLE",
-    "FONT",
-    "FOOTPRINT_COLOURS",
     "METRES",
-    "METRIC",
-    "US",
-    "ZONE_COLOURS",
-    "ZONE_FILLS",
     "FeatureLocal",
     "Figure",
-    "FloatArray",
-    "Json",
-    "Scale",
-    "_axis",
     "_break_wraps",
     "_layout",
-    "_round",
     "add_member_profiles",
     "circle_xy",
     "descent_figures",
     "ellipse_xy",
-    "exterior",
-    "feature_labels",
     "feature_traces_local",
     "landing_close_up",
     "landings_site_figure",
     "map_figure",
-    "member_means_traces",
     "misses_figure",
-    "nearest_features",
-    "north_arrow",
     "range_figure",
     "reliability_figure",
-    "scale_for",
     "site_marks",
-    "waiver_trace_local",
-    "wind_arrows",
     "wind_figures",
-    "zone_outlines",
     "zones_figure",
-    "zoom_for",
 ]

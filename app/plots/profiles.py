@@ -16,7 +16,7 @@ from app.plots.base import (
     _round,
     scale_for,
 )
-from app.plots.marks import WIND_COLOUR
+from app.plots.marks import WIND_COLOUR, arrow_note
 from app.schemas.ballistic import BallisticAnswer
 from app.schemas.drift import DriftAnswer
 from app.units import FT
@@ -121,24 +121,17 @@ def _level_arrows(y: FloatArray, from_deg: FloatArray) -> list[Json]:
     arrows: list[Json] = []
     for yi, d in zip(y.tolist(), from_deg.tolist(), strict=True):
         to = math.radians(d + 180.0)
-        dx, dy = math.sin(to), math.cos(to)
         arrows.append(
-            {
-                "name": "wind-arrow",
-                "x": 1.0,
-                "xshift": 24 + round(dx * length / 2, 2),  # in the right margin
-                "y": round(yi, 0),
-                "xref": "paper",
-                "yref": "y",
-                "yshift": round(dy * length / 2, 2),
-                "ax": round(-dx * length, 2),
-                "ay": round(dy * length, 2),
-                "text": "",
-                "showarrow": True,
-                "arrowhead": 2,
-                "arrowwidth": 2,
-                "arrowcolor": WIND_COLOUR,
-            }
+            arrow_note(
+                math.sin(to),
+                math.cos(to),
+                length,
+                x=1.0,
+                y=round(yi, 0),
+                xref="paper",
+                yref="y",
+                xshift=24,  # in the right margin
+            )
         )
     return arrows
 

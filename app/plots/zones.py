@@ -7,7 +7,6 @@ members' means, the waiver circle and the site's features.
 
 from __future__ import annotations
 
-import copy
 import math
 from collections.abc import Sequence
 
@@ -34,15 +33,15 @@ from app.plots.base import (
     exterior,
     scale_for,
 )
-from app.plots.marks import feature_labels, hover_line, nearest_point, north_arrow, wind_arrows
+from app.plots.marks import hover_line, nearest_point, site_annotations
 from app.schemas.assess import AssessAnswer, ZoneOut, ZonesOut
 from app.schemas.drift import DriftAnswer
 from app.schemas.sky import SkyOut
 from app.web.unitsys import Units
 
 ZONE_ORDER = ("red", "amber", "blue", "green")
-CLOSE_UP_EXTENT = ("landing", "mean_landing", "members", "apogee", "site")
-CLOSE_UP_ROLES = (*CLOSE_UP_EXTENT, "feature")
+# The zones plot's margin around what it draws, a share of its side each way.
+EXTENT_PAD = 0.04
 # Opaque tints of the zone colours (the colour over white at 8-20 %): drawn largest zone
 # first, each zone's own tint shows in its ring and no two mix (no alpha over alpha).
 ZONE_TINTS = {"red": "#fae8e8", "amber": "#fcf0dc", "blue": "#e4ecf7", "green": "#d0e8d6"}
@@ -215,18 +214,28 @@ def _whole_flight_traces(
     apogees = np.asarray(flight.apogee_points, dtype=np.float64).reshape(-1, 2)
     if len(apogees):
         traces.append(
-            {
-                "type": "scattergl" if len(apogees) > 5000 else "scatter",
-                "x": _round(apogees[:, 0] / scale.far_si, 3),
-                "y": _round(apogees[:, 1] / scale.far_si, 3),
-                "mode": "markers",
-                "name": f"Apogee points ({len(apogees)})",
-                "marker": {"color": "rgba(255,111,0,0.35)", "size": 3},
-                "hovertemplate": _where(scale, "apogee"),
-                "meta": {"role": "apogee_cloud"},
-            }
+            cloud_trace(
+                apogees, "Apogee points", "rgba(255,111,0,0.35)", 3, scale, "apogee", "apogee_cloud"
+            )
         )
     return traces
+
+
+def cloud_trace(
+    points: FloatArray, name: str, colour: str, size: int, scale: Scale, what: str, role: str
+) -> Json:
+    """A cloud of points (landings, apogees; (n, 2) metres), WebGL above 5,000 points; the
+    hover says where each is and ``what`` it is."""
+    return {
+        "type": "scattergl" if len(points) > 5000 else "scatter",
+        "x": _round(points[:, 0] / scale.far_si, 3),
+        "y": _round(points[:, 1] / scale.far_si, 3),
+        "mode": "markers",
+        "name": f"{name} ({len(points)})",
+        "marker": {"color": colour, "size": size},
+        "hovertemplate": _where(scale, what),
+        "meta": {"role": role},
+    }
 
 
 def _where(scale: Scale, what: str) -> str:
@@ -301,18 +310,60 @@ def sub_apogee(drift: DriftAnswer | None, offset: tuple[float, float]) -> tuple[
     return drift.sub_apogee.east_m, drift.sub_apogee.north_m
 
 
-def _legend_entries(traces: Sequence[Json]) -> int:
+def square_extent(
+    traces: Sequence[Json], pad: float = EXTENT_PAD
+) -> tuple[float, float, float, float]:
+    """The square (left, right, bottom, top) around every trace's points with a margin of
+    ``pad`` of its side each way: the zones plot's axes ranges, so the labels are placed in
+    the extent drawn."""
+    xs = np.concatenate([np.array(t["x"], dtype=np.float64) for t in traces] + [np.zeros(1)])
+    ys = np.concatenate([np.array(t["y"], dtype=np.float64) for t in traces] + [np.zeros(1)])
+    x0, x1, y0, y1 = (
+        float(f(a)) for a, f in ((xs, np.nanmin), (xs, np.nanmax), (ys, np.nanmin), (ys, np.nanmax))
+    )
+    span = max(x1 - x0, y1 - y0, 1e-3) * (1 + 2 * pad)
+    cx, cy = (x0 + x1) / 2, (y0 + y1) / 2
+    return cx - span / 2, cx + span / 2, cy - span / 2, cy + span / 2
+
+
+def marked(
+    drift: DriftAnswer | None, sub: tuple[float, float], scale: Scale
+) -> list[tuple[float, float]]:
+    """The markers labels keep clear of (figure units): the launch site, the sub-apogee
+    point and the mean landing point."""
+    points = [(0.0, 0.0), sub]
+    if drift is not None:
+        points.append((drift.mean_landing.east_m, drift.mean_landing.north_m))
+    return [(e / scale.far_si, n / scale.far_si) for e, n in points]
+
+
+def legend_entries(traces: Sequence[Json]) -> int:
     return sum(1 for t in traces if t.get("showlegend", True))
 
 
-def _zones_layout(title: str, scale: Scale, entries: int, annotations: list[Json]) -> Json:
-    """Equal axes (``scaleanchor``), short axis titles in the figure's units, the legend
-    under the plot area in container coordinates (results.js fits the margin to it)."""
+def zones_layout(
+    title: str,
+    scale: Scale,
+    entries: int,
+    annotations: list[Json],
+    extent: tuple[float, float, float, float],
+) -> Json:
+    """Equal axes (``scaleanchor``) ranged to the ``extent`` the labels were placed in,
+    short axis titles in the figure's units, the legend under the plot area in container
+    coordinates (results.js fits the margin to it)."""
     rows = math.ceil(entries / 2)
+    x_range = [round(extent[0], 4), round(extent[1], 4)]
+    y_range = [round(extent[2], 4), round(extent[3], 4)]
     return _layout(
         title,
-        xaxis=_axis(f"east ({scale.far})", constrain="domain", automargin=True),
-        yaxis=_axis(f"north ({scale.far})", scaleanchor="x", scaleratio=1, automargin=True),
+        xaxis=_axis(f"east ({scale.far})", constrain="domain", automargin=True, range=x_range),
+        yaxis=_axis(
+            f"north ({scale.far})",
+            scaleanchor="x",
+            scaleratio=1,
+            automargin=True,
+            range=y_range,
+        ),
         legend={
             "orientation": "h",
             "x": 0,
@@ -363,16 +414,9 @@ def zones_figure(
     points = landing_points(drift)
     if len(points):
         traces.append(
-            {
-                "type": "scattergl" if len(points) > 5000 else "scatter",
-                "x": _round(points[:, 0] / scale.far_si, 3),
-                "y": _round(points[:, 1] / scale.far_si, 3),
-                "mode": "markers",
-                "name": f"Landing points ({len(points)})",
-                "marker": {"color": "rgba(20,20,20,0.45)", "size": 4},
-                "hovertemplate": _where(scale, "landing"),
-                "meta": {"role": "landing"},
-            }
+            cloud_trace(
+                points, "Landing points", "rgba(20,20,20,0.45)", 4, scale, "landing", "landing"
+            )
         )
     if drift is not None:
         mean = drift.mean_landing
@@ -397,52 +441,13 @@ def zones_figure(
     traces += waiver_trace_local(answer.sky, scale)
     # Site features last, on top: a house under the mean landing point must stay visible.
     traces += feature_traces_local(features_local, scale)
-    annotations = [
-        *feature_labels(features_local, scale),
-        north_arrow(),
-        *wind_arrows(drift.inputs.wind_levels if drift is not None else [], scale),
-    ]
-    layout = _zones_layout("Zones around the launch site", scale, len(traces), annotations)
+    extent = square_extent(traces)
+    annotations = site_annotations(
+        features_local,
+        scale,
+        extent,
+        marked(drift, (sub_e, sub_n), scale),
+        levels=drift.inputs.wind_levels if drift is not None else (),
+    )
+    layout = zones_layout("Zones around the launch site", scale, len(traces), annotations, extent)
     return {"data": traces, "layout": layout, "config": CONFIG}
-
-
-def landing_close_up(
-    zones_fig: Figure,
-    answer: AssessAnswer | None = None,
-    *,
-    features_local: Sequence[FeatureLocal] = (),
-    units: Units | None = None,
-    pad: float = 0.15,
-) -> Figure:
-    """The zones figure zoomed to where the rocket comes down (scatter, green zone, site).
-
-    Copies of the same traces (so the same colours), axes ranged to the landing area with a
-    margin, scaling still equal; its own legend names only what the close-up is about (the
-    scatter, the green zone, the points and the features), and the features nearest the
-    mean landing point are labelled (``answer`` and ``features_local`` given).
-    """
-    scale = scale_for(units)
-    data = copy.deepcopy(zones_fig["data"])
-    # The extent: the scatter, the points and the green zone (not the features, which may
-    # reach far out); the legend: those and the features.
-    keep = [
-        t for t in data if t["meta"]["role"] in CLOSE_UP_EXTENT or t["meta"].get("zone") == "green"
-    ]
-    kept = {id(t) for t in keep}
-    for trace in data:
-        if id(trace) not in kept and trace["meta"]["role"] not in CLOSE_UP_ROLES:
-            trace["showlegend"] = False
-    # None (a gap) becomes NaN in a float array; the extent ignores it.
-    xs = np.concatenate([np.array(t["x"], dtype=np.float64) for t in keep])
-    ys = np.concatenate([np.array(t["y"], dtype=np.float64) for t in keep])
-    x0, x1, y0, y1 = np.nanmin(xs), np.nanmax(xs), np.nanmin(ys), np.nanmax(ys)
-    span = max(float(x1 - x0), float(y1 - y0), 200.0 / scale.far_si) * (1 + 2 * pad)
-    cx, cy = (x0 + x1) / 2, (y0 + y1) / 2
-    around = (0.0, 0.0)
-    if answer is not None and answer.drift is not None:
-        around = (answer.drift.mean_landing.east_m, answer.drift.mean_landing.north_m)
-    annotations = [*feature_labels(features_local, scale, around_m=around), north_arrow()]
-    layout = _zones_layout("Landing area (close-up)", scale, _legend_entries(data), annotations)
-    layout["xaxis"]["range"] = [round(cx - span / 2, 4), round(cx + span / 2, 4)]
-    layout["yaxis"]["range"] = [round(cy - span / 2, 4), round(cy + span / 2, 4)]
-    return {"data": data, "layout": layout, "config": CONFIG}
