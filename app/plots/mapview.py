@@ -39,13 +39,6 @@ from app.web.unitsys import Units
 ToLonLat = Callable[[FloatArray, FloatArray], tuple[FloatArray, FloatArray]]
 
 
-def zoom_for(radius_m: float, lat_deg: float, pixels: float = 640.0) -> float:
-    """A web-map zoom that shows a circle of ``radius_m`` across about ``pixels``."""
-    metres_per_pixel = max(2.4 * max(radius_m, 200.0), 1.0) / pixels
-    zoom = math.log2(156_543.03 * math.cos(math.radians(lat_deg)) / metres_per_pixel)
-    return float(min(max(zoom, 1.0), 17.0))
-
-
 def map_figure(
     answer: AssessAnswer,
     lat_deg: float,
@@ -191,17 +184,72 @@ def map_figure(
                 "meta": {"role": "feature_labels"},
             }
         )
-    red = zones.red.radius_m or 2_000.0
+    fit = fit_bounds(traces)
     layout = _layout(
         "Zones on the map",
         map={
             "style": "open-street-map",
-            "center": {"lat": lat_deg, "lon": lon_deg},
-            "zoom": zoom_for(float(red), lat_deg, pixels=420.0),
+            "center": {"lat": (fit[1] + fit[3]) / 2, "lon": (fit[0] + fit[2]) / 2},
+            "zoom": zoom_to_fit(fit, 380.0, 380.0),
         },
         margin={"l": 10, "r": 10, "t": 50, "b": 10},
-        legend={"orientation": "v", "x": 0.01, "y": 0.99, "bgcolor": "rgba(255,255,255,0.85)"},
+        # Under the map (map.js sets the bottom margin to its height): over the map it hid
+        # a third of a phone's view.
+        legend={
+            "orientation": "h",
+            "x": 0,
+            "y": 0,
+            "yref": "container",
+            "yanchor": "bottom",
+            "font": {"size": 12},
+        },
         # The map is drawn north up (no bearing is set), so the arrow points up.
         annotations=[north_arrow()],
+        # The first view: map.js fits these bounds (west, south, east, north) to the map's
+        # size on the screen, with a margin (``FIT_MARGIN``).
+        meta={"fit": [round(v, 6) for v in fit], "fit_margin": FIT_MARGIN},
     )
     return {"data": traces, "layout": layout, "config": CONFIG}
+
+
+# The share of the map's width and height left around the fitted area on each side.
+FIT_MARGIN = 0.06
+# What the first view shows whole: the zones, the failure footprints and the waiver circle.
+FIT_ROLES = ("zone", "footprint", "waiver")
+
+
+def fit_bounds(traces: Sequence[Json]) -> tuple[float, float, float, float]:
+    """(west, south, east, north) of the traces the first view must show whole
+    (:data:`FIT_ROLES`), else of every trace."""
+    chosen = [t for t in traces if t["meta"]["role"] in FIT_ROLES] or list(traces)
+    lon = np.concatenate([np.array(t["lon"], dtype=np.float64) for t in chosen])
+    lat = np.concatenate([np.array(t["lat"], dtype=np.float64) for t in chosen])
+    return (
+        float(np.nanmin(lon)),
+        float(np.nanmin(lat)),
+        float(np.nanmax(lon)),
+        float(np.nanmax(lat)),
+    )
+
+
+def _mercator_y(lat_deg: float) -> float:
+    """Web Mercator y of a latitude, 0 at the top of the world and 1 at its bottom."""
+    phi = math.radians(max(min(lat_deg, 85.0511), -85.0511))
+    return (1.0 - math.log(math.tan(math.pi / 4 + phi / 2)) / math.pi) / 2.0
+
+
+def zoom_to_fit(
+    bounds: tuple[float, float, float, float],
+    width_px: float,
+    height_px: float,
+    margin: float = FIT_MARGIN,
+) -> float:
+    """The web-map zoom (512 px world at zoom 0, as the map library counts) at which the
+    bounds fill the map of ``width_px`` x ``height_px`` but a ``margin`` share each side;
+    static/map.js does the same on the map's real size."""
+    west, south, east, north = bounds
+    dx = max((east - west) / 360.0, 1e-9)
+    dy = max(_mercator_y(south) - _mercator_y(north), 1e-9)
+    room = 1.0 - 2.0 * margin
+    zoom = math.log2(min(width_px * room / (512.0 * dx), height_px * room / (512.0 * dy)))
+    return float(min(max(zoom, 0.0), 18.0))

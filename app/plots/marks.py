@@ -337,6 +337,7 @@ def wind_arrows(levels: Sequence[WindLevelSI], scale: Scale) -> list[Json]:
             "xanchor": "left",
             "yanchor": "top",
             "text": title,
+            "align": "left",
             "showarrow": False,
             "font": {"size": WIND_FONT_PX, "color": WIND_COLOUR},
             "bgcolor": "rgba(255,255,255,0.85)",

@@ -363,6 +363,9 @@ def zones_layout(
             scaleratio=1,
             automargin=True,
             range=y_range,
+            # Both axes give up domain, never range, to keep the scales equal: a range
+            # widened on a narrow screen would stay widened when the window grows again.
+            constrain="domain",
         ),
         legend={
             "orientation": "h",
