@@ -398,9 +398,7 @@ PRIVATE_IMPORTS_BEING_MENDED: frozenset[str] = frozenset(
             )
         ),
         # app/plots (the plotlabels lane) and its use by app/web/season_page (figunits)
-        "app.plots -> app.plots.base._axis",
         "app.plots -> app.plots.base._layout",
-        "app.plots -> app.plots.base._round",
         "app.plots -> app.plots.profiles._break_wraps",
         "app.plots.calibration -> app.plots.base._axis",
         "app.plots.calibration -> app.plots.base._layout",

@@ -15,7 +15,17 @@ from __future__ import annotations
 
 # The names the pages, the CLI and the tests use as ``plots.<name>``; everything else is
 # imported from its module (app.plots.base, .zones, .marks, ...).
-from app.plots.base import METRES, FeatureLocal, Figure, _layout, circle_xy, ellipse_xy
+from app.plots.base import (
+    METRES,
+    METRIC,
+    FeatureLocal,
+    Figure,
+    Scale,
+    _layout,
+    circle_xy,
+    ellipse_xy,
+    scale_for,
+)
 from app.plots.calibration import landings_site_figure, misses_figure, reliability_figure
 from app.plots.closeup import landing_close_up
 from app.plots.mapview import map_figure
@@ -31,8 +41,10 @@ from app.plots.zones import feature_traces_local, zones_figure
 
 __all__ = [
     "METRES",
+    "METRIC",
     "FeatureLocal",
     "Figure",
+    "Scale",
     "_break_wraps",
     "_layout",
     "add_member_profiles",
@@ -46,6 +58,7 @@ __all__ = [
     "misses_figure",
     "range_figure",
     "reliability_figure",
+    "scale_for",
     "site_marks",
     "wind_figures",
     "zones_figure",
