@@ -28,7 +28,7 @@ from typing import Any, TypedDict, Unpack
 import numpy as np
 
 from app.errors import PlanError
-from app.formats.archive import ArchiveHour, BadLine
+from app.formats.archive import ArchiveHour, BadLine, write_jsonl
 from app.physics.sun import solar_elevation_deg
 from app.schemas.plan import Plan, Weather, Wind
 from app.services import window
@@ -146,8 +146,6 @@ def chunks(hours: Sequence[ArchiveHour], size: int = DEFAULT_CHUNK_HOURS) -> lis
 
 def inputs_digest(plan: Plan, hours: Sequence[ArchiveHour]) -> dict[str, str]:
     """SHA-256 of the plan (canonical JSON) and of the archive's hours (JSON Lines)."""
-    from app.formats.archive import write_jsonl
-
     plan_text = json.dumps(plan.model_dump(mode="json"), sort_keys=True, separators=(",", ":"))
     return {
         "plan_sha256": hashlib.sha256(plan_text.encode()).hexdigest(),
