@@ -30,10 +30,10 @@ from app.schemas.plan import Plan
 from app.services.convert import (
     atmosphere_from_plan,
     descent_body_from_plan,
+    error_model_from_plan,
     flight_from_plan,
     wind_profile_from_plan,
 )
-from app.services.drift import error_model_from_plan
 
 FT = 0.3048
 
