@@ -281,6 +281,20 @@ def _date(form: FormData, key: str) -> Date | None:
     return datetimes.parse_day(_text(form, key), key)
 
 
+def _units(request: Request, form: FormData, settings: Settings) -> Units:
+    """The page's unit system after a POST: the footer's switch just pressed (its ``units``
+    field), else the browser's cookie, else RSO_UNITS."""
+    choice = form.get("units")
+    return unitsys.chosen(request, settings.units, choice if isinstance(choice, str) else None)
+
+
+def _kept(response: Response, form: FormData, units: Units) -> Response:
+    """Keep a switch just pressed for the browser's next pages (as GET /units/{system})."""
+    if form.get("units") in unitsys.SYSTEMS:
+        unitsys.remember(response, units)
+    return response
+
+
 def _page(
     request: Request,
     name: str,
@@ -339,14 +353,15 @@ async def wind_parse_form(request: Request, settings: SettingsDep, store: StoreD
     data = parse_page_data(wind)
     if not wants_json(request):
         data["saved_plans"] = await run_in_threadpool(_saved_plans, store)
-    return _page(request, "wind_parse.html", data, echo)
+    units = _units(request, form, settings)
+    return _kept(_page(request, "wind_parse.html", data, echo, units=units), form, units)
 
 
 # -- the sky: a METAR or TAF read back (issue 19) -------------------------------------------
 
 
 @router.post("/wind/metar", response_class=Response)
-async def metar_form(request: Request) -> Response:
+async def metar_form(request: Request, settings: SettingsDep) -> Response:
     """A pasted METAR (or TAF at a time) read to the weather block's fields, as
     POST /api/v1/weather/metar answers; an unreadable group is marked on the paste box."""
     from app.services import sky as sky_service
@@ -364,7 +379,8 @@ async def metar_form(request: Request) -> Response:
         errors = [FieldError(f"metar_{e.field}", e.message) for e in exc.errors]
         return _page(request, "wind_parse.html", parse_page_data(), echo, errors)
     data = {**parse_page_data(), "sky": weather.model_dump(mode="json")}
-    return _page(request, "wind_parse.html", data, echo)
+    units = _units(request, form, settings)
+    return _kept(_page(request, "wind_parse.html", data, echo, units=units), form, units)
 
 
 # -- the launch window ---------------------------------------------------------------------
@@ -413,15 +429,9 @@ async def window_form(request: Request, settings: SettingsDep, runner: RunnerDep
     except ServiceUnavailable as exc:
         error = FieldError("service", str(exc))
         return _page(request, "wind_window.html", {"window": None}, echo, [error])
-    # The page's unit system: the footer's switch just pressed (its ``units`` field, kept
-    # for the browser), else the cookie, else RSO_UNITS.
-    choice = form.get("units")
-    units = unitsys.chosen(request, settings.units, choice if isinstance(choice, str) else None)
+    units = _units(request, form, settings)
     data = window_page_data(answer, plan, units)
-    response = _page(request, "wind_window.html", data, echo, units=units)
-    if choice in unitsys.SYSTEMS:
-        unitsys.remember(response, units)
-    return response
+    return _kept(_page(request, "wind_window.html", data, echo, units=units), form, units)
 
 
 def _hours_from(text: str) -> list[tuple[datetime, Wind]]:

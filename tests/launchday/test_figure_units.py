@@ -20,7 +20,7 @@ from app.examples import example_plan
 from app.formats.archive import write_jsonl
 from app.quantities import FT_LBF, MILE, Units
 from app.units import FT, KT, LB, MPH
-from tests.launchday.test_save_sign import _field, _pdf_text
+from tests.launchday.test_save_sign import FIXTURES, _field, _pdf_text
 from tests.launchday.test_units_everywhere import (  # noqa: F401 (the fixture, by name)
     METRIC_NUMBERS,
     US_NUMBERS,
@@ -157,26 +157,28 @@ def test_the_window_figures_in_each_system(app_client: TestClient, system: str) 
     assert not other.findall(text), other.findall(text)
 
 
-def _quantities(text: str) -> list[tuple[str, float]]:
-    """Each quantity of a page's text in order, as (its kind, its SI value)."""
-    return [
-        (KIND[unit], float(number.replace(",", "")) * TO_SI[unit])
-        for number, unit in QUANTITY.findall(text)
-    ]
+def _quantities(text: str) -> list[tuple[str, float, float]]:
+    """Each quantity of a page's text in order, as (its kind, its SI value, half of its
+    last shown digit in SI: how far the shown number may be from the quantity)."""
+    out = []
+    for number, unit in QUANTITY.findall(text):
+        decimals = len(number.split(".")[1]) if "." in number else 0
+        si = float(number.replace(",", "")) * TO_SI[unit]
+        out.append((KIND[unit], si, 0.5 * 10.0**-decimals * TO_SI[unit]))
+    return out
 
 
 def _same_quantities(first: str, second: str, system: str) -> int:
     """The two pages' quantities pair up one by one, the second's all in ``system`` and
-    each the same quantity as the first's within their rounding; the count."""
+    each the same quantity as the first's within both numbers' rounding; the count."""
     one, two = _quantities(first), _quantities(second)
     assert len(one) == len(two) > 0, (len(one), len(two))
     mine = US_NUMBERS if system == "us" else METRIC_NUMBERS
     other = METRIC_NUMBERS if system == "us" else US_NUMBERS
     assert not other.findall(second) and len(mine.findall(second)) > 0
-    for (kind_a, a), (kind_b, b) in zip(one, two, strict=True):
+    for (kind_a, a, half_a), (kind_b, b, half_b) in zip(one, two, strict=True):
         assert kind_a == kind_b
-        # rounding of the shown numbers: 0.5 ft, 0.005 mi, 0.05 kt, ... on either side
-        assert b == pytest.approx(a, rel=0.03, abs=5.0), (a, b)
+        assert abs(a - b) <= half_a + half_b + 1e-9 * abs(a), (a, b)
     return len(one)
 
 
@@ -187,14 +189,7 @@ def test_the_window_footer_switch_posts_again_in_the_other_system(
     app_client.cookies.set("rso_units", "us")
     us = app_client.post("/window", data=form)
     assert 'id="units-link"' not in us.text  # no GET link: it cannot post again
-    switch = re.search(
-        r'<form method="post" action="/window"[^>]*id="units-repost">(.*?)</form>', us.text, re.S
-    )
-    assert switch is not None, "the footer has the re-post switch"
-    fields = {
-        html.unescape(k): html.unescape(v)
-        for k, v in re.findall(r'name="([^"]+)" value="([^"]*)"', switch.group(1))
-    }
+    fields = _footer_fields(us.text, "/window")
     assert fields["units"] == "metric" and fields["plan"] == form["plan"]
     assert fields["hours"] == form["hours"] and fields["source"] == "hours"
     metric = app_client.post("/window", data=fields)  # what pressing it posts
@@ -203,6 +198,45 @@ def test_the_window_footer_switch_posts_again_in_the_other_system(
     assert "numbers in metric" in metric.text and 'value="us"' in metric.text
     assert _same_quantities(_shown(us.text), _shown(metric.text), "metric") >= 4
     _one_system(_figures(metric.text), "metric")
+
+
+def _footer_fields(page: str, action: str) -> dict[str, str]:
+    """The footer's re-post switch's fields, as pressing it posts them."""
+    pattern = rf'<form method="post" action="{action}"[^>]*id="units-repost">(.*?)</form>'
+    switch = re.search(pattern, page, re.S)
+    assert switch is not None, f"the footer has the re-post switch to {action}"
+    return {
+        html.unescape(k): html.unescape(v)
+        for k, v in re.findall(r'name="([^"]+)" value="([^"]*)"', switch.group(1))
+    }
+
+
+def test_the_wind_page_footer_switch_reads_the_text_again(app_client: TestClient) -> None:
+    text = (FIXTURES / "wind" / "f214_bristol.txt").read_text()
+    form = {"csrf_token": _field(app_client.get("/wind").text, "csrf_token")}
+    form.update(format="f214", text=text)
+    app_client.cookies.set("rso_units", "us")
+    us = app_client.post("/wind", data=form)
+    assert us.status_code == 200 and "Altitude (ft AMSL)" in us.text
+    fields = _footer_fields(us.text, "/wind")
+    assert fields["units"] == "metric" and fields["text"] == text.strip()
+    metric = app_client.post("/wind", data=fields)
+    assert metric.status_code == 200 and "Altitude (m AMSL)" in metric.text
+    assert metric.cookies.get("rso_units") == "metric"
+    # The table's numbers: the same levels, in m and m/s (the table writes bare numbers).
+    rows_us = re.findall(r'<td class="num">([\d,.]+)</td>', us.text)
+    rows_metric = re.findall(r'<td class="num">([\d,.]+)</td>', metric.text)
+    assert len(rows_us) == len(rows_metric) > 6 and rows_us != rows_metric
+    # A METAR read back: its cloud base, visibility and wind in the other system too.
+    metar = {
+        "csrf_token": form["csrf_token"],
+        "metar_text": "EGGD 131050Z 24012G22KT 9999 BKN035 18/09 Q1015",
+        "metar_time": "2026-06-13 10:50",
+    }
+    sky_us = app_client.post("/wind/metar", data={**metar, "units": "us"})
+    assert sky_us.status_code == 200, sky_us.text[:500]
+    again = app_client.post("/wind/metar", data=_footer_fields(sky_us.text, "/wind/metar"))
+    assert _same_quantities(_shown(sky_us.text), _shown(again.text), "metric") >= 3
 
 
 # -- the season ----------------------------------------------------------------------------
