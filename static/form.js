@@ -66,6 +66,18 @@
   follow("f-rocket_mass_unit", ".js-mass-unit", function (v) { return v; });
   follow("f-geometry_length_unit", ".js-shape-unit", function (v) { return v; });
 
+  // The footer's unit switch on this page: the typed form goes to the server with the
+  // other system (the "Show the form in ..." button) and comes back with every number
+  // converted, instead of the switch's reload of the example (which would drop them).
+  var unitsLink = document.getElementById("units-link");
+  var unitsButton = document.getElementById("form-units-switch");
+  if (unitsLink && unitsButton) {
+    unitsLink.addEventListener("click", function (event) {
+      event.preventDefault();
+      unitsButton.click();
+    });
+  }
+
   // Parachutes: show the fields of the chosen way only.
   document.querySelectorAll(".chute").forEach(function (box) {
     var select = box.querySelector(".js-chute-way");

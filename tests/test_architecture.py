@@ -27,7 +27,8 @@ layer). The table, lowest first, and why each module sits where it does:
    The plan form is split by job (issue 17 point 3), one way inside the layer:
    ``app.web.form_spec`` (one field) < ``app.web.form_fields_flight`` (the whole flight's
    fields) < ``app.web.form_fields`` (the field table) < ``app.web.form_values`` (typed text
-   <-> values) < ``app.web.form_errors`` (errors in the form's words) < ``app.web.forms``
+   <-> values) < ``app.web.form_units`` (the form in the other unit system) <
+   ``app.web.form_errors`` (errors in the form's words) < ``app.web.forms``
    (plan <-> form, what the pages import): :func:`test_the_plan_form_is_split_by_job`.
    ``app.web.flight_inputs`` (the whole flight's rows of the results page's inputs) is used
    by ``app.web.results`` only.
@@ -219,6 +220,7 @@ def test_the_line_limit_catches_a_long_module(tmp_path: Path) -> None:
 FORM_MODULES = (
     "app.web.form_fields",
     "app.web.form_values",
+    "app.web.form_units",
     "app.web.form_errors",
     "app.web.forms",
 )

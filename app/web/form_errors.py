@@ -9,7 +9,9 @@ from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 
 from app.errors import FieldError, PlanError
+from app.quantities import Units
 from app.units import INCH
+from app.web import form_units
 from app.web.form_fields import (
     BY_NAME,
     CHUTE_FIELDS,
@@ -22,7 +24,9 @@ from app.web.form_fields import (
     WIND_COLUMN_WORDS,
     WIND_COLUMNS,
     WIND_NAME,
+    chute_unit,
     field_label,
+    system_of,
 )
 from app.web.form_values import wind_rows_in
 
@@ -41,6 +45,15 @@ class FormState:
 
     def value(self, name: str) -> str:
         return self.values.get(name, "")
+
+    @property
+    def system(self) -> str:
+        """The unit system the form's numbers are typed in."""
+        return system_of(self.values)
+
+    def chute_unit(self, suffix: str) -> str:
+        """A parachute field's unit in the form's system ("in" / "cm", "ft/s" / "m/s")."""
+        return chute_unit(suffix, self.system)[0]
 
     def error(self, name: str) -> str:
         return "; ".join(self.errors.get(name, []))
@@ -76,16 +89,16 @@ _PATH_TO_NAME = {spec.path: spec.name for spec in FIELDS}
 for _chute_name in CHUTES:
     for _suffix, (_key, *_rest) in CHUTE_FIELDS.items():
         _PATH_TO_NAME[f"rocket.{_chute_name}.{_key}"] = f"{_chute_name}_{_suffix}"
-    _PATH_TO_NAME[f"rocket.{_chute_name}.sea_level_descent_rate_ms"] = f"{_chute_name}_rate_fps"
+    _PATH_TO_NAME[f"rocket.{_chute_name}.sea_level_descent_rate_ms"] = f"{_chute_name}_rate"
     _PATH_TO_NAME[f"rocket.{_chute_name}"] = f"{_chute_name}_way"
 _PATH_TO_NAME["features"] = "features_geojson"
 _PATH_TO_NAME["motor"] = "motor_file"
 _PATH_TO_NAME["motor.eng"] = "motor_file"
 # The shape as a whole (the service's "unstable: the static margin is ..."): on its first
 # length, and on the CG, the other half of the margin.
-_PATH_TO_NAME["rocket.geometry"] = "geometry_overall_length_in"
+_PATH_TO_NAME["rocket.geometry"] = "geometry_overall_length"
 _PATH_TO_NAME[SHAPE_UNIT_NAME] = SHAPE_UNIT_NAME  # the unit select (no plan path)
-_ALSO_MARKED = {"rocket.geometry": ("rocket_cg_from_nose_in",)}
+_ALSO_MARKED = {"rocket.geometry": ("rocket_cg_from_nose",)}
 _LEVEL_PATH = re.compile(r"^wind\.levels\.(\d+)\.(\w+)")
 
 
@@ -149,21 +162,30 @@ def shape_unit(values: Mapping[str, str]) -> tuple[float, str]:
 
 
 def page_message(
-    name: str | None, message: str, length_unit: tuple[float, str] = (INCH, "in")
+    name: str | None,
+    message: str,
+    length_unit: tuple[float, str] = (INCH, "in"),
+    system: str = "us",
 ) -> str:
     """A validator's message in the form's words and units, for a page: "Input should be
     greater than 0" -> "must be more than 0 ft AMSL" (the bound converted from SI to the
-    field's unit; the shape's lengths in ``length_unit``, the one chosen beside them).
-    Plan paths in it become the form's labels. The API keeps pydantic's."""
+    field's unit in ``system``; the shape's lengths in ``length_unit``, the one chosen
+    beside them). Plan paths in it become the form's labels, its other numbers with units
+    the system's ("above main deployment (914 m)" -> "(3,000 ft)"). The API keeps
+    pydantic's."""
     spec = BY_NAME.get(name or "")
     bound = _BOUND.match(message)
+    chute, _, suffix = (name or "").partition("_")
     if bound:
         value = float(bound.group(2))
         unit = ""
         if spec is not None and spec.name in SHAPE_LENGTHS:
             value, unit = value / length_unit[0], length_unit[1]
         elif spec is not None:
-            value, unit = value / spec.factor, spec.unit
+            value, unit = value / spec.factor_in(system), spec.unit_in(system)
+        elif chute in CHUTES and suffix in CHUTE_FIELDS:
+            unit, factor = chute_unit(suffix, system)
+            value /= factor
         elif name and (m := WIND_NAME.match(name)) and m.group(1) == "direction":
             unit = "deg"
         whole = abs(value - round(value)) < 1e-6 * max(1.0, abs(value))
@@ -174,11 +196,13 @@ def page_message(
             return pattern.sub(words, message)
     if spec is not None and spec.name in SHAPE_LENGTHS:
         message = _in_length_unit(message, length_unit)
+    for plan_words, form_words in _KEY_WORDS:
+        message = message.replace(plan_words, form_words)
     if spec is not None and spec.path.startswith("failure_modes."):
         message = _SUM.sub(
             lambda m: f"add up to {float(m.group(1)) * 100:g} % (over 100 %)", message
         )
-    return in_form_words(message)
+    return Units("metric" if system == "metric" else "us").text(in_form_words(message))
 
 
 # The shape's messages name lengths in metres and the plan's keys: on the form, inches and
@@ -188,6 +212,9 @@ _SHAPE_WORDS = (
     ("overall_length_m ", "overall length "),
     ("ascent_model point_mass ignores", 'the "Ascent model" point mass ignores'),
 )
+# A plan's bare keys in a validator's message ("500 m is above the apogee apogee_m_agl
+# 300 m"): the form's words.
+_KEY_WORDS = (("the apogee apogee_m_agl", "the apogee"),)
 _SUM = re.compile(r"add up to (\d+(?:\.\d+)?) > 1")
 
 
@@ -216,20 +243,21 @@ def state_with_errors(
 ) -> FormState:
     """The form as typed, with each error attached to its field (or listed on top), in the
     form's words (:func:`page_message`): no plan path or validator phrase on the page."""
-    state = FormState(values=dict(values), wind_rows=rows or [0])
+    values = form_units.normalised(values)
+    system = system_of(values)
+    state = FormState(values=values, wind_rows=rows or [0])
     level_rows = _filled_level_rows(values, rows)
     length_unit = shape_unit(values)
     for err in errors:
         name = form_name_for(err.field, level_rows)
         if name is None:
-            state.general_errors.append(
-                f"{_path_words(err.field)}: {page_message(None, err.message)}"
-            )
+            words = page_message(None, err.message, system=system)
+            state.general_errors.append(f"{_path_words(err.field)}: {words}")
         else:
-            state.add_error(name, page_message(name, err.message, length_unit))
+            state.add_error(name, page_message(name, err.message, length_unit, system))
             if err.message.startswith("unstable"):
                 for also in _ALSO_MARKED.get(err.field, ()):
-                    state.add_error(also, page_message(also, err.message, length_unit))
+                    state.add_error(also, page_message(also, err.message, length_unit, system))
     return state
 
 

@@ -4,13 +4,13 @@ dispersions of the Monte Carlo and the recovery failure modes."""
 
 from __future__ import annotations
 
-from app.units import FT, INCH
-from app.web.form_spec import FormField
+from app.units import INCH
+from app.web.form_spec import FormField, quantity
 from app.web.form_spec import field as _f
 
 # The whole flight (issue 11; docs/whole-flight.md, docs/ascent.md): the rocket's shape for
 # Barrowman's centre of pressure, its CG and inertia at burnout, where the motor sits, the
-# ascent model. Lengths from the nose tip, in inches unless another unit is chosen.
+# ascent model. Lengths from the nose tip, in the unit chosen beside them.
 NOSE_SHAPES = (
     ("ogive", "ogive (tangent)"),
     ("conical", "conical"),
@@ -25,7 +25,7 @@ ASCENT_MODELS = (
     ("none", "none: the apogee above, over the site"),
 )
 # The shape's lengths (and the CG and the motor's place) are typed in one unit, chosen
-# beside them (``geometry_length_unit``), inches by default as the body's dimensions.
+# beside them (``geometry_length_unit``): inches in the US system, cm in the metric one.
 SHAPE_UNITS: dict[str, float] = {"in": INCH, "cm": 0.01, "mm": 0.001}
 SHAPE_UNIT_NAME = "geometry_length_unit"
 # the shape's keys a shape must have (the others have defaults)
@@ -33,8 +33,8 @@ SHAPE_REQUIRED = ("overall_length", "nose_length", "fin_root_chord", "fin_tip_ch
 
 
 def _shape(key: str, label: str, hint: str = "") -> FormField:
-    """A length of the rocket's shape (``rocket.geometry.<key>_m``), inches by default."""
-    return FormField(f"geometry_{key}_in", f"rocket.geometry.{key}_m", label, "in", INCH, hint=hint)
+    """A length of the rocket's shape (``rocket.geometry.<key>_m``), in the chosen unit."""
+    return FormField(f"geometry_{key}", f"rocket.geometry.{key}_m", label, "in", INCH, hint=hint)
 
 
 SHAPE = (
@@ -62,7 +62,7 @@ SHAPE = (
         "fin_from_tail", "Fins from the tail", "tail end to the root's trailing edge; default 0"
     ),
     _f(
-        "rocket_cg_from_nose_in",
+        "rocket_cg_from_nose",
         "rocket.cg_from_nose_m",
         "CG from the nose",
         "in",
@@ -84,7 +84,7 @@ SHAPE = (
         hint="at burnout; only without a shape (a shape gives its own)",
     ),
     _f(
-        "motor_position_in",
+        "motor_position",
         "motor.position",
         "Motor aft end from the nose",
         "in",
@@ -101,10 +101,9 @@ SHAPE = (
 )
 
 
-def _spread(key: str, label: str, unit: str, default: str, factor: float = 1.0) -> FormField:
+def _spread(key: str, label: str, unit: str, default: str) -> FormField:
     """A 1-sigma dispersion (``dispersion.<key>``); blank: the documented default."""
-    name = "disp_" + key.removesuffix("_m") + ("_ft" if unit.startswith("ft") else "")
-    return FormField(name, f"dispersion.{key}", label, unit, factor, hint=f"default {default}")
+    return FormField(f"disp_{key}", f"dispersion.{key}", label, unit, hint=f"default {default}")
 
 
 def _failure(key: str, label: str, default: str) -> FormField:
@@ -124,7 +123,14 @@ DISPERSION = (
     _spread("launch_azimuth_deg", "Rail azimuth", "deg 1σ", "2"),
     _spread("thrust_misalignment_deg", "Thrust misalignment", "deg 1σ", "0.1"),
     _spread("parachute_cd_percent", "Parachute Cd", "% 1σ", "5"),
-    _spread("main_deploy_m", "Main deployment height", "ft 1σ", "32.8 (10 m)", FT),
+    FormField(
+        "disp_main_deploy",
+        "dispersion.main_deploy_m",
+        "Main deployment height",
+        **quantity("height", "1σ"),
+        hint="default 32.8 (10 m)",
+        metric_hint="default 10",
+    ),
     _spread("drogue_delay_s", "Drogue delay", "s 1σ", "0.5"),
 )
 FAILURES = (
@@ -140,5 +146,6 @@ FAILURES = (
         hint="a failure's probability times its landings on habitation; default 0.1",
     ),
 )
-# The fields typed in the chosen length unit (their table unit, "in", is the default).
+# The fields typed in the chosen length unit (their table unit, "in", is the US default).
 SHAPE_LENGTHS = frozenset(f.name for f in SHAPE if f.unit == "in")
+SHAPE_KEYS = tuple(n.removeprefix("geometry_") for n in SHAPE_LENGTHS if n.startswith("geometry_"))

@@ -10,7 +10,7 @@ from collections.abc import Iterable, Mapping
 from datetime import UTC, datetime
 from typing import Any
 
-from app.units import FT, INCH
+from app.units import INCH
 from app.web.form_fields import (
     CHUTE_FIELDS,
     LEVEL_KEY,
@@ -19,7 +19,9 @@ from app.web.form_fields import (
     WIND_HIDDEN,
     WIND_NAME,
     FormField,
+    chute_unit,
 )
+from app.web.form_spec import DECIMALS, base_unit
 
 # --- plan -> form ---------------------------------------------------------------------
 
@@ -40,6 +42,16 @@ def fmt_number(value: float | int | None) -> str:
     return text
 
 
+def in_unit(si: float, factor: float, unit: str) -> str:
+    """An SI value as typed in ``unit`` (``factor`` SI per unit), rounded to the unit's
+    step (:data:`app.web.form_spec.DECIMALS`): 2,438.4 m is "8000" ft, not "7999.99"."""
+    digits = DECIMALS.get(base_unit(unit))
+    value = si / factor
+    if digits is None:
+        return fmt_number(value)
+    return fmt_number(round(value, digits))
+
+
 def get_path(data: Mapping[str, Any], path: str) -> Any:
     node: Any = data
     for part in path.split("."):
@@ -49,7 +61,8 @@ def get_path(data: Mapping[str, Any], path: str) -> Any:
     return node
 
 
-def display(spec: FormField, raw: Any) -> str:
+def display(spec: FormField, raw: Any, system: str = "us") -> str:
+    """A plan value (SI) as the field shows it in ``system``."""
     if raw is None:
         return ""
     if spec.kind in ("text", "textarea", "select"):
@@ -63,7 +76,9 @@ def display(spec: FormField, raw: Any) -> str:
         return moment.strftime("%Y-%m-%dT%H:%M")
     if spec.kind == "int":
         return str(raw)
-    return fmt_number(float(raw) / spec.factor)
+    if spec.factor == 1.0 and not spec.converts:
+        return fmt_number(float(raw))  # a number in SI on both systems: as the plan has it
+    return in_unit(float(raw), spec.factor_in(system), spec.unit_in(system))
 
 
 def parse_time(text: str) -> datetime | None:
@@ -81,7 +96,7 @@ def parse_iso(text: str) -> datetime | None:
         return None
 
 
-def chute_values(chute: str, data: Mapping[str, Any] | None) -> dict[str, str]:
+def chute_values(chute: str, data: Mapping[str, Any] | None, system: str = "us") -> dict[str, str]:
     values = {f"{chute}_{suffix}": "" for suffix in CHUTE_FIELDS}
     if not data:
         values[f"{chute}_way"] = "none"
@@ -95,12 +110,13 @@ def chute_values(chute: str, data: Mapping[str, Any] | None) -> dict[str, str]:
     else:
         way = "size"
     values[f"{chute}_way"] = way
-    for suffix, (key, _label, _unit, factor) in CHUTE_FIELDS.items():
+    for suffix, (key, _label, _kind) in CHUTE_FIELDS.items():
         raw = data.get(key)
-        if suffix == "rate_fps" and way == "sea_level_rate":
+        if suffix == "rate" and way == "sea_level_rate":
             raw = data.get("sea_level_descent_rate_ms")
         if raw is not None:
-            values[f"{chute}_{suffix}"] = fmt_number(float(raw) / factor)
+            unit, factor = chute_unit(suffix, system)
+            values[f"{chute}_{suffix}"] = in_unit(float(raw), factor, unit)
     return values
 
 
@@ -167,10 +183,14 @@ class Collector:
 
 
 def convert(
-    spec: FormField, got: Collector, mass_factor: float, length_factor: float = INCH
+    spec: FormField,
+    got: Collector,
+    mass_factor: float,
+    length_factor: float = INCH,
+    system: str = "us",
 ) -> Any:
-    """A typed field as its plan value (SI); the mass and the shape's lengths in the unit
-    chosen beside them."""
+    """A typed field as its plan value (SI), read in ``system``'s unit; the mass and the
+    shape's lengths in the unit chosen beside them."""
     if spec.required and not got.text(spec.name):
         got.errors.append((spec.name, spec.path, "required"))
         return None
@@ -186,7 +206,7 @@ def convert(
             return None
         moment = moment.replace(tzinfo=UTC) if moment.tzinfo is None else moment
         return moment.astimezone(UTC).isoformat().replace("+00:00", "Z")
-    factor = spec.factor
+    factor = spec.factor_in(system)
     if spec.name == "rocket_mass":
         factor = mass_factor
     elif spec.name in SHAPE_LENGTHS:
@@ -194,22 +214,23 @@ def convert(
     return got.number(spec.name, spec.path, factor, integer=spec.kind == "int")
 
 
-def chute_block(chute: str, got: Collector) -> dict[str, Any] | None:
+def chute_block(chute: str, got: Collector, system: str = "us") -> dict[str, Any] | None:
     way = got.text(f"{chute}_way") or "size"
     if way == "none":
         return None
     path = f"rocket.{chute}"
     fields = {
-        "size": (("diameter_in", "diameter_m", INCH), ("cd", "cd", 1.0)),
-        "rate": (("rate_fps", "descent_rate_ms", FT),),
-        "sea_level_rate": (("rate_fps", "sea_level_descent_rate_ms", FT),),
-        "cd_area": (("cd_area_sqft", "cd_area_m2", FT**2),),
+        "size": (("diameter", "diameter_m"), ("cd", "cd")),
+        "rate": (("rate", "descent_rate_ms"),),
+        "sea_level_rate": (("rate", "sea_level_descent_rate_ms"),),
+        "cd_area": (("cd_area", "cd_area_m2"),),
     }.get(way)
     if fields is None:
         got.errors.append((f"{chute}_way", path, f"unknown way {way!r}"))
         return None
     out = {}
-    for suffix, key, factor in fields:
+    for suffix, key in fields:
+        factor = chute_unit(suffix, system)[1]
         name = f"{chute}_{suffix}"
         if not got.text(name):
             # Say it in the form's words, on the field, not the plan's "give one way".

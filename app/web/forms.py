@@ -1,4 +1,5 @@
-"""The plan form <-> the plan: the units people use on the field (ft, in, kt), SI behind it.
+"""The plan form <-> the plan: the units people use on the field (ft, in, kt in the US
+system; m, cm, m/s in the metric one: the form's hidden ``form_units`` field), SI behind it.
 
 The field table is :mod:`app.web.form_fields`, the reading of typed text
 :mod:`app.web.form_values`, the errors in the form's words :mod:`app.web.form_errors`; this
@@ -18,7 +19,7 @@ from pydantic import ValidationError
 from app import jsonsafe
 from app.errors import FieldError, PlanError, field_errors_from_pydantic
 from app.schemas.plan import Plan
-from app.units import INCH
+from app.web import form_units
 from app.web.form_errors import (
     FormInvalid,
     FormState,
@@ -37,6 +38,7 @@ from app.web.form_fields import (
     CHUTES,
     DISPERSION,
     EXTRA_PATHS,
+    EXTRA_WORDS,
     FAILURES,
     FIELDS,
     FLIGHT,
@@ -52,6 +54,8 @@ from app.web.form_fields import (
     SIMULATION,
     SITE,
     SPEED_LABELS,
+    SYSTEM_CHOICES,
+    SYSTEM_FIELD,
     WAIVER,
     WEATHER,
     WIND_CHOICES,
@@ -59,8 +63,11 @@ from app.web.form_fields import (
     WIND_HIDDEN,
     WIND_NAME,
     FormField,
+    System,
     field_label,
+    system_of,
 )
+from app.web.form_units import switched
 from app.web.form_values import (
     Collector,
     chute_block,
@@ -69,6 +76,7 @@ from app.web.form_values import (
     display,
     fmt_number,
     get_path,
+    in_unit,
     parse_number,
     parse_time,
     set_path,
@@ -100,6 +108,8 @@ __all__ = [
     "FormInvalid",
     "FormState",
     "extras_of",
+    "extras_words",
+    "form_warnings",
     "field_label",
     "fmt_number",
     "form_from_plan",
@@ -112,6 +122,8 @@ __all__ = [
     "plan_from_form",
     "state_for_plan_error",
     "state_with_errors",
+    "switched",
+    "system_of",
     "wind_rows_in",
     "with_ork",
     "with_wind",
@@ -120,22 +132,34 @@ __all__ = [
 # --- plan -> form ---------------------------------------------------------------------
 
 
-def form_from_plan(plan: Mapping[str, Any]) -> FormState:
-    """The form filled from a plan (JSON data, SI): the example on a first visit."""
-    values: dict[str, str] = {}
+def form_from_plan(plan: Mapping[str, Any], system: System = "us") -> FormState:
+    """The form filled from a plan (JSON data, SI) in ``system``'s units: the example on a
+    first visit, a saved plan. Each number is rounded to its unit's step."""
+    values: dict[str, str] = {SYSTEM_FIELD: system}
+    choices = SYSTEM_CHOICES[system]
     for spec in FIELDS:
-        values[spec.name] = display(spec, get_path(plan, spec.path))
-    values["rocket_mass_unit"] = "kg"
-    values[SHAPE_UNIT_NAME] = "in"
-    defaults = {"wind_altitude_unit": "ft", "wind_speed_unit": "kt", "wind_direction": "from"}
-    defaults["sim_error_model"] = "correlated"
+        raw = get_path(plan, spec.path)
+        if spec.name in SHAPE_LENGTHS and raw is not None:
+            unit = choices[SHAPE_UNIT_NAME]
+            values[spec.name] = in_unit(float(raw), SHAPE_UNITS[unit], unit)
+        elif spec.name == "rocket_mass" and raw is not None:
+            unit = choices["rocket_mass_unit"]
+            values[spec.name] = in_unit(float(raw), MASS_UNITS[unit], unit)
+        else:
+            values[spec.name] = display(spec, raw, system)
+    values["rocket_mass_unit"] = choices["rocket_mass_unit"]
+    values[SHAPE_UNIT_NAME] = choices[SHAPE_UNIT_NAME]
+    wind = form_units.wind_in_system(get_path(plan, "wind") or {}, system)
+    values["wind_altitude_unit"] = wind.get("altitude_unit") or choices["wind_altitude_unit"]
+    values["wind_speed_unit"] = wind.get("speed_unit") or choices["wind_speed_unit"]
+    defaults = {"wind_direction": "from", "sim_error_model": "correlated"}
     for name, default in defaults.items():
         values[name] = values[name] or default
     for chute in CHUTES:
-        values.update(chute_values(chute, get_path(plan, f"rocket.{chute}")))
+        values.update(chute_values(chute, get_path(plan, f"rocket.{chute}"), system))
     features = plan.get("features")
     values["features_geojson"] = json.dumps(features, indent=1) if features else ""
-    levels = get_path(plan, "wind.levels") or []
+    levels = wind.get("levels") or []
     for row, level in enumerate(levels):
         for column in WIND_COLUMNS:
             values[f"wind_{column}_{row}"] = fmt_number(level.get(LEVEL_KEY[column]))
@@ -178,6 +202,29 @@ def _extra_defaults() -> dict[str, Any]:
     return {path: get_path(data, path) for path in EXTRA_PATHS}
 
 
+def extras_words(values: Mapping[str, str]) -> list[str]:
+    """What the form carries unseen, in the form's words (the banner above the form)."""
+    return [EXTRA_WORDS.get(path, path) for path in sorted(extras_of(values))]
+
+
+def form_warnings(values: Mapping[str, str] | None, plan: Plan) -> list[str]:
+    """What the results page says about the form itself: a motor position typed with no
+    thrust curve flies no ascent (the plan has no motor: the apogee typed is used)."""
+    if not values:
+        return []
+    values = form_units.normalised(values)
+    position = (values.get("motor_position") or "").strip()
+    if not position or plan.motor is not None:
+        return []
+    unit = shape_unit(values)[1]
+    return [
+        f'Motor position given ("Motor aft end from the nose" {position} {unit}) but no '
+        "thrust curve: the ascent is not flown (no .eng file was uploaded), so the rocket "
+        "shape and the dispersions are not used and the apogee typed is. Upload the motor's "
+        ".eng on the form to fly the ascent."
+    ]
+
+
 def extras_of(values: Mapping[str, str]) -> dict[str, Any]:
     """The plan parts the form carries unseen (``plan_extras``); {} when none or unreadable."""
     try:
@@ -218,6 +265,8 @@ def plan_data_from_form(
     Blank optional fields are left out, so the plan's defaults (docs/model.md, the spreadsheet's
     atmosphere) apply; blank required ones become the plan's own "required" error.
     """
+    values = form_units.normalised(values)
+    system = system_of(values)
     got = Collector(values)
     mass_unit = got.text("rocket_mass_unit") or "kg"
     mass_factor = MASS_UNITS.get(mass_unit, 1.0)
@@ -229,10 +278,10 @@ def plan_data_from_form(
     for spec in FIELDS:
         if spec.path.startswith("wind."):
             continue
-        set_path(data, spec.path, convert(spec, got, mass_factor, length_factor))
+        set_path(data, spec.path, convert(spec, got, mass_factor, length_factor, system))
     rocket = data.setdefault("rocket", {})
     for chute in CHUTES:
-        rocket[chute] = chute_block(chute, got)
+        rocket[chute] = chute_block(chute, got, system)
     rows = wind_rows_in(values)
     levels = wind_levels(rows, got)
     if levels:
@@ -275,21 +324,6 @@ def plan_data_from_form(
     return cleaned, rows, got.errors
 
 
-def _shape_lengths_in_inches(values: dict[str, str], filled: set[str]) -> None:
-    """The file's lengths are written in inches: the shape's unit becomes inches, and a
-    length typed in another unit and not from the file is written again in inches."""
-    factor, _unit = shape_unit(values)
-    values[SHAPE_UNIT_NAME] = "in"
-    if factor == INCH:
-        return
-    for name in SHAPE_LENGTHS - filled:
-        try:
-            metres = parse_number(values.get(name, "")) * factor
-        except ValueError:
-            continue  # blank or not a number: left as typed, to be marked on Assess
-        values[name] = fmt_number(metres / INCH)
-
-
 def _shape_given(data: dict[str, Any], got: Collector) -> None:
     """The rocket's shape: none when only the nose-shape select (which always sends a
     value) is there; else every length it needs, each missing one marked on its field."""
@@ -301,7 +335,7 @@ def _shape_given(data: dict[str, Any], got: Collector) -> None:
         rocket.pop("geometry")
         return
     for key in SHAPE_REQUIRED:
-        name = f"geometry_{key}_in"
+        name = f"geometry_{key}"
         if f"{key}_m" not in shape and not got.text(name):
             message = "needed for the rocket's shape (or clear the shape's lengths)"
             got.errors.append((name, f"rocket.geometry.{key}_m", message))
@@ -333,18 +367,20 @@ def plan_from_form(
         ]
     if errors or plan is None:
         raise FormInvalid(state_with_errors(values, rows, errors), errors)
-    return plan, FormState(values=dict(values), wind_rows=rows)
+    return plan, FormState(values=form_units.normalised(values), wind_rows=rows)
 
 
 def with_wind(values: Mapping[str, str], wind: Mapping[str, Any]) -> FormState:
     """The typed form with its wind table and wind choices replaced by ``wind`` (a plan
-    ``wind`` block as JSON data), everything else as the user left it."""
+    ``wind`` block as JSON data, converted into the form's unit system when it is in the
+    other's), everything else as the user left it."""
+    values = form_units.normalised(values)
     kept = {
         k: v
         for k, v in values.items()
         if not WIND_NAME.match(k) and k not in {f.name for f in WIND_CHOICES}
     }
-    filled = form_from_plan({"wind": wind})
+    filled = form_from_plan({"wind": wind}, system_of(values))
     wind_values = {
         k: v
         for k, v in filled.values.items()
@@ -370,7 +406,9 @@ def with_ork(
     when the file has no thrust curve (``unplaced["motor.position"]``), for the .eng the
     user uploads.
     """
-    kept = dict(values)
+    kept = form_units.normalised(values)
+    system = system_of(kept)
+    kept[SYSTEM_FIELD] = system
     marked: set[str] = set()
     for spec in FIELDS:
         if spec.path.startswith("wind."):
@@ -378,16 +416,12 @@ def with_ork(
         raw = get_path(fragment, spec.path)
         if raw is None:
             continue
-        kept[spec.name] = display(spec, raw)
+        kept[spec.name] = _file_value(kept, spec, raw, system)
         marked.add(spec.name)
-    if "rocket_mass" in marked:
-        kept["rocket_mass_unit"] = "kg"
-    if marked & SHAPE_LENGTHS:
-        _shape_lengths_in_inches(kept, marked)
     for chute in CHUTES:
         data = get_path(fragment, f"rocket.{chute}")
         if data:
-            filled = chute_values(chute, data)
+            filled = chute_values(chute, data, system)
             kept.update(filled)
             marked.update(name for name, value in filled.items() if value)
     extras = {
@@ -402,8 +436,25 @@ def with_ork(
     position = (unplaced or {}).get("motor.position")
     if "motor" not in fragment and position is not None:
         # no curve in the file: the motor's place waits in its field for the .eng upload
-        spec = BY_NAME["motor_position_in"]
-        kept[spec.name] = display(spec, position)
+        spec = BY_NAME["motor_position"]
+        kept[spec.name] = _file_value(kept, spec, position, system)
         marked.add(spec.name)
     kept["plan_extras"] = json.dumps(extras, sort_keys=True) if extras else ""
     return FormState(values=kept, wind_rows=wind_rows_in(values) or [0], from_file=marked)
+
+
+def _file_value(values: dict[str, str], spec: FormField, raw: Any, system: System) -> str:
+    """A value of a file (SI) in the form's units: the mass and the shape's lengths in the
+    units chosen beside them (a choice left blank or unknown becomes the system's own)."""
+    choices = SYSTEM_CHOICES[system]
+    if spec.name in SHAPE_LENGTHS:
+        if values.get(SHAPE_UNIT_NAME) not in SHAPE_UNITS:
+            values[SHAPE_UNIT_NAME] = choices[SHAPE_UNIT_NAME]
+        factor, unit = shape_unit(values)
+        return in_unit(float(raw), factor, unit)
+    if spec.name == "rocket_mass":
+        unit = values.get("rocket_mass_unit") or ""
+        if unit not in MASS_UNITS:
+            unit = values["rocket_mass_unit"] = choices["rocket_mass_unit"]
+        return in_unit(float(raw), MASS_UNITS[unit], unit)
+    return display(spec, raw, system)

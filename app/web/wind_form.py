@@ -1,4 +1,5 @@
-"""A profile read on /wind goes to the plan form (issue 15, point 7).
+"""The plan form reloaded with what the browser typed: a profile read on /wind goes to the
+plan form (issue 15, point 7), and the form is shown in the other unit system (point 4).
 
 ``POST /form/from-wind``: the /wind result's "Use this wind on the plan form" button sends
 the profile as read (``wind_json``, the plan's ``wind`` block) and the plan form's fields as
@@ -6,6 +7,11 @@ this browser tab last left them (``form_values``: static/form_memory.js keeps th
 tab's sessionStorage; none: the built-in example). The plan form opens with that profile in
 its wind table and the rest of the plan kept (app.web.forms.with_wind). Nothing runs and
 nothing is stored: the RSO checks the table, then presses Assess.
+
+``POST /form/units``: the form's "Show in metric / US units" button (and, with JavaScript,
+the footer's switch on the form page) sends the typed form with ``units_to``; the form comes
+back with every number converted (app.web.form_units.switched) and the browser's choice kept
+(the ``rso_units`` cookie). Nothing runs and nothing is stored.
 """
 
 from __future__ import annotations
@@ -17,12 +23,12 @@ from fastapi import APIRouter, Request
 from fastapi.responses import HTMLResponse, Response
 
 from app import jsonsafe
-from app.errors import PlanError, validate
+from app.errors import FieldError, PlanError, validate
 from app.examples import example_plan
 from app.schemas.plan import Wind
-from app.web import forms
+from app.web import forms, unitsys
 from app.web.auth import check_page_write
-from app.web.pages import _error_page, _form_page
+from app.web.pages import _error_page, _form_page, _read_form
 
 router = APIRouter(include_in_schema=False)
 
@@ -61,7 +67,8 @@ async def form_from_wind(request: Request) -> Response:
         return _error_page(request, 422, "The profile did not reach the form", exc.errors)
     raw = form.get("form_values")
     kept = kept_values(raw if isinstance(raw, str) else "")
-    values = kept if kept is not None else forms.form_from_plan(example_plan()).values
+    system = unitsys.for_request(request).system
+    values = kept if kept is not None else forms.form_from_plan(example_plan(), system).values
     state = forms.with_wind(values, wind.model_dump(mode="json", exclude_none=True))
     where = "your plan as last typed in this tab" if kept else "the example plan"
     source = wind.source or f"{len(wind.levels)} levels"
@@ -71,3 +78,19 @@ async def form_from_wind(request: Request) -> Response:
     ]
     state.notes += list(wind.notes or [])
     return _form_page(request, state)
+
+
+@router.post("/form/units", response_class=HTMLResponse)
+async def form_in_units(request: Request) -> Response:
+    """The typed form in the system of ``units_to`` (us or metric), numbers converted."""
+    form = await request.form()
+    check_page_write(request, form, login=False)
+    values, _uploads, _errors = await _read_form(form)
+    target = values.pop("units_to", "")
+    if target not in unitsys.SYSTEMS:
+        errors = [FieldError("units_to", "choose us or metric")]
+        return _error_page(request, 422, "No such unit system", errors)
+    units = unitsys.Units(target)  # type: ignore[arg-type]
+    switched = forms.switched(values, units.system)
+    state = forms.FormState(values=switched, wind_rows=forms.wind_rows_in(switched) or [0])
+    return unitsys.remember(_form_page(request, state), units)

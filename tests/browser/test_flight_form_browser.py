@@ -18,14 +18,14 @@ from tests.whole_flight_plans import k450_plan
 pytestmark = pytest.mark.browser
 
 SHAPE = {
-    "geometry_overall_length_in": "70.87",
-    "geometry_nose_length_in": "15.75",
+    "geometry_overall_length": "70.87",
+    "geometry_nose_length": "15.75",
     "geometry_fin_count": "4",
-    "geometry_fin_root_chord_in": "7.9",
-    "geometry_fin_tip_chord_in": "3.1",
-    "geometry_fin_span_in": "3.9",
-    "geometry_fin_sweep_in": "3.9",
-    "rocket_cg_from_nose_in": "41.3",
+    "geometry_fin_root_chord": "7.9",
+    "geometry_fin_tip_chord": "3.1",
+    "geometry_fin_span": "3.9",
+    "geometry_fin_sweep": "3.9",
+    "rocket_cg_from_nose": "41.3",
 }
 
 
@@ -103,17 +103,17 @@ def test_a_nose_longer_than_the_rocket_is_marked(server: str, desktop: RecordedP
     _edit(page, server, plan)
     assert page.locator("#shape").get_attribute("open") == ""  # the plan has a shape
     # the length labels follow the unit chosen beside them
-    label = page.locator("label[for=f-geometry_nose_length_in] .js-shape-unit")
+    label = page.locator("label[for=f-geometry_nose_length] .js-shape-unit")
     assert label.inner_text() == "(in)"
     page.select_option("#f-geometry_length_unit", "cm")
     assert label.inner_text() == "(cm)"
     page.select_option("#f-geometry_length_unit", "in")
-    page.fill("#f-geometry_nose_length_in", "80")
+    page.fill("#f-geometry_nose_length", "80")
     with page.expect_navigation(timeout=120_000):
         page.click("#plan-form .actions button.primary >> nth=0")
-    field = page.locator("#f-geometry_nose_length_in")
+    field = page.locator("#f-geometry_nose_length")
     assert field.get_attribute("aria-invalid") == "true" and field.input_value() == "80"
-    message = page.locator("#e-geometry_nose_length_in")
+    message = page.locator("#e-geometry_nose_length")
     assert message.is_visible()
     assert re.search(r"the nose \(80\.0 in\) is not shorter than the rocket", message.inner_text())
     summary = page.locator("#error-summary").inner_text()

@@ -25,8 +25,9 @@ def test_read_an_openrocket_file_then_assess(
     with page.expect_navigation():
         page.click("#read-ork")
     assert page.locator("#f-rocket_name").input_value() == "Test K rocket"
-    assert page.locator("#f-rocket_mass").input_value() == "5.5"
-    assert page.locator("#f-flight_rail_length_ft").input_value() == f"{3.0 / 0.3048:.6g}"
+    # 5.5 kg in the US form's mass unit (lb)
+    assert page.locator("#f-rocket_mass").input_value() == f"{5.5 / 0.45359237:.3f}"
+    assert page.locator("#f-flight_rail_length").input_value() == f"{3.0 / 0.3048:.1f}"
     assert page.locator("#f-site_name").input_value() == "Typed site"
     assert page.locator("#m-rocket_mass").inner_text() == "from the file"
     assert "filled-from-file" in (page.locator("#f-rocket_mass").get_attribute("class") or "")

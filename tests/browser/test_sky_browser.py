@@ -31,7 +31,7 @@ def test_paste_a_metar_and_a_waiver_and_see_them_on_the_results(
     page.fill("#f-flight_launch_time", "2026-06-13T11:00")
     page.locator("#sky > summary").click()
     page.fill("#f-waiver_reference", "WSA 26-01")
-    page.fill("#f-waiver_radius_nm", "6")
+    page.fill("#f-waiver_radius", "6")
     page.fill("#f-weather_metar", "KXYZ 131053Z 27012G22KT 10SM SCT008 18/10 A3001")
     with page.expect_navigation():
         page.locator("button.primary").first.click()

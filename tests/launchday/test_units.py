@@ -107,7 +107,9 @@ def test_the_switch_changes_every_length_on_the_results_page(app_client: TestCli
     again = app_client.post("/assess", data=FORM)
     assert "Numbers in metric" in again.text
     # The API stays SI whatever the browser chose.
-    api = app_client.post("/api/v1/assess", json=example_plan() | {"simulation": {"samples": 200}})
+    # (the plan as the form read it: the example's 8 kg is 17.637 lb on a US form)
+    read = forms.plan_from_form(FORM)[0].model_dump(mode="json", exclude_none=True)
+    api = app_client.post("/api/v1/assess", json=read)
     assert api.json()["drift"]["mean_landing"]["range_m"] == mean_m
 
 

@@ -37,7 +37,7 @@ def test_a_comma_that_is_no_thousands_separator_is_refused(text: str) -> None:
 
 def test_24000_with_a_comma_is_accepted_by_the_form(app_client: TestClient) -> None:
     values = _values()
-    values["flight_apogee_ft"] = "24,000"
+    values["flight_apogee"] = "24,000"
     page = app_client.post("/assess", data=values)
     assert page.status_code == 200, page.text[:3000]
     answer = app_client.post("/assess.json", data=values).json()
@@ -66,8 +66,8 @@ def test_a_bad_third_wind_row_is_named_row_3(app_client: TestClient) -> None:
 
 def test_validator_phrases_become_the_forms_words_and_units(app_client: TestClient) -> None:
     values = _values()
-    values["site_elevation_ft"] = "-5000"  # the schema's bound is in metres
-    values["flight_apogee_ft"] = "0"
+    values["site_elevation"] = "-5000"  # the schema's bound is in metres
+    values["flight_apogee"] = "0"
     page = app_client.post("/assess", data=values)
     assert page.status_code == 422
     text = page.text
@@ -84,7 +84,7 @@ def test_validator_phrases_become_the_forms_words_and_units(app_client: TestClie
 
 
 def test_page_message_converts_the_bound_to_the_fields_unit() -> None:
-    got = forms.page_message("flight_apogee_ft", "Input should be greater than 304.8")
+    got = forms.page_message("flight_apogee", "Input should be greater than 304.8")
     assert got == "must be more than 1,000 ft AGL"
     assert forms.page_message(None, "Field required") == "required"
     assert forms.page_message("wind_direction_2", "Input should be less than 360") == (

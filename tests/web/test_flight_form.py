@@ -37,15 +37,16 @@ def test_the_fields_show_the_plan_in_inches_and_percent() -> None:
     data["failure_modes"] = {"main_fails": 0.05, "drogue_fails": 0.01, "no_recovery": 0.005}
     data["zones"] = {"failure_no_go_risk": 0.002}
     values = _values(Plan.model_validate(data).model_dump(mode="json"))
-    assert values["geometry_overall_length_in"] == f"{1.8 / INCH:.6g}"  # 70.8661
-    assert values["geometry_nose_length_in"] == f"{0.4 / INCH:.6g}"
+    # to the inch field's step (0.001 in)
+    assert values["geometry_overall_length"] == f"{1.8 / INCH:.3f}"  # 70.87
+    assert values["geometry_nose_length"] == f"{0.4 / INCH:.3f}"
     assert values["geometry_nose_shape"] == "ogive" and values["geometry_fin_count"] == "3"
-    assert values["rocket_cg_from_nose_in"] == f"{1.05 / INCH:.6g}"
+    assert values["rocket_cg_from_nose"] == f"{1.05 / INCH:.3f}"
     assert values["rocket_pitch_inertia_kgm2"] == "1.2"
-    assert values["motor_position_in"] == f"{1.75 / INCH:.6g}"
+    assert float(values["motor_position"]) == round(1.75 / INCH, 3)
     assert values["flight_ascent_model"] == "rigid_body"
     assert values["disp_impulse_percent"] == "4" and values["disp_burn_time_percent"] == "3"
-    assert values["disp_main_deploy_ft"] == f"{20 / FT:.6g}"
+    assert values["disp_main_deploy"] == f"{20 / FT:.1f}"  # to 0.1 ft
     assert values["failure_main_fails_percent"] == "5"
     assert values["failure_no_recovery_percent"] == "0.5"
     assert values["zones_failure_no_go_risk_percent"] == "0.2"
@@ -57,18 +58,18 @@ def test_the_fields_show_the_plan_in_inches_and_percent() -> None:
     back = forms.plan_from_form(values)[0]
     assert back.rocket.geometry is not None
     assert back.rocket.geometry.fin_root_chord_m == pytest.approx(0.2, rel=1e-5)
-    assert back.rocket.cg_from_nose_m == pytest.approx(1.05, rel=1e-5)
+    assert back.rocket.cg_from_nose_m == pytest.approx(1.05, abs=0.0005 * INCH)  # the step
     assert back.motor is not None and back.motor.position == pytest.approx(1.75, rel=1e-5)
     assert back.flight.ascent_model == "rigid_body"
     assert back.dispersion is not None and back.dispersion.impulse_percent == 4.0
-    assert back.dispersion.main_deploy_m == pytest.approx(20.0, rel=1e-5)
+    assert back.dispersion.main_deploy_m == pytest.approx(20.0, abs=0.05 * FT)  # 0.1 ft step
     assert back.failure_modes is not None and back.failure_modes.no_recovery == 0.005
     assert back.zones.failure_no_go_risk == pytest.approx(0.002)
 
 
 def test_blank_fields_give_no_shape_and_the_documented_defaults() -> None:
     values = example_form()
-    assert values["geometry_overall_length_in"] == "" and values["disp_drag_percent"] == ""
+    assert values["geometry_overall_length"] == "" and values["disp_drag_percent"] == ""
     values["geometry_nose_shape"] = "conical"  # a select always sends something
     plan = forms.plan_from_form(values)[0]
     assert plan.rocket.geometry is None and plan.rocket.cg_from_nose_m is None
@@ -80,7 +81,7 @@ def test_clearing_the_motor_position_clears_it() -> None:
     data = _plan()
     data["motor"]["position"] = 1.75
     values = _values(data)
-    values["motor_position_in"] = ""
+    values["motor_position"] = ""
     plan = forms.plan_from_form(values)[0]
     assert plan.motor is not None and plan.motor.position is None
 
@@ -90,15 +91,15 @@ def test_typed_shape_flies_and_the_results_show_its_margin(client: TestClient) -
     del data["rocket"]["geometry"], data["rocket"]["cg_from_nose_m"]
     values = _values(data)
     typed = {
-        "geometry_overall_length_in": "70.87",
+        "geometry_overall_length": "70.87",
         "geometry_nose_shape": "von_karman",
-        "geometry_nose_length_in": "15.75",
+        "geometry_nose_length": "15.75",
         "geometry_fin_count": "4",
-        "geometry_fin_root_chord_in": "7.9",
-        "geometry_fin_tip_chord_in": "3.1",
-        "geometry_fin_span_in": "3.9",
-        "geometry_fin_sweep_in": "3.9",
-        "rocket_cg_from_nose_in": "41.3",
+        "geometry_fin_root_chord": "7.9",
+        "geometry_fin_tip_chord": "3.1",
+        "geometry_fin_span": "3.9",
+        "geometry_fin_sweep": "3.9",
+        "rocket_cg_from_nose": "41.3",
         "disp_impulse_percent": "0",
         "failure_no_recovery_percent": "2.5",
     }
@@ -127,14 +128,14 @@ def test_an_unstable_rocket_is_marked_on_the_shape_and_cg(client: TestClient) ->
     values = _values(_plan())
     # fins far too small: the centre of pressure sits near the nose, ahead of the CG
     values.update(
-        geometry_fin_span_in="0.4",
-        geometry_fin_root_chord_in="0.8",
-        geometry_fin_tip_chord_in="0.4",
-        geometry_fin_sweep_in="0",
+        geometry_fin_span="0.4",
+        geometry_fin_root_chord="0.8",
+        geometry_fin_tip_chord="0.4",
+        geometry_fin_sweep="0",
     )
     r = client.post("/assess", data=values)
     assert r.status_code == 422
-    for name in ("geometry_overall_length_in", "rocket_cg_from_nose_in"):
+    for name in ("geometry_overall_length", "rocket_cg_from_nose"):
         message = error_text(r.text, name)
         assert message.startswith("unstable: the static margin at burnout is -"), message
         assert "calibres" in message and f"CG {1.05 / INCH:.1f} in" in message
@@ -148,20 +149,20 @@ def test_an_unstable_rocket_is_marked_on_the_shape_and_cg(client: TestClient) ->
 
 def test_a_nose_longer_than_the_rocket_is_marked_on_the_nose(client: TestClient) -> None:
     values = _values(_plan())
-    values["geometry_nose_length_in"] = "80"
+    values["geometry_nose_length"] = "80"
     r = client.post("/assess", data=values)
     assert r.status_code == 422
-    message = error_text(r.text, "geometry_nose_length_in")
+    message = error_text(r.text, "geometry_nose_length")
     assert message == "the nose (80.0 in) is not shorter than the rocket (overall length 70.9 in)"
-    assert field_value(r.text, "geometry_nose_length_in") == "80"  # kept as typed
+    assert field_value(r.text, "geometry_nose_length") == "80"  # kept as typed
 
 
 def test_a_partial_shape_names_what_it_lacks(client: TestClient) -> None:
     values = _values(_plan())
-    values["geometry_nose_length_in"] = values["geometry_fin_span_in"] = ""
+    values["geometry_nose_length"] = values["geometry_fin_span"] = ""
     r = client.post("/assess", data=values)
     assert r.status_code == 422
-    for name in ("geometry_nose_length_in", "geometry_fin_span_in"):
+    for name in ("geometry_nose_length", "geometry_fin_span"):
         assert error_text(r.text, name) == (
             "needed for the rocket's shape (or clear the shape's lengths)"
         )
@@ -172,7 +173,7 @@ def test_bad_dispersions_and_failures_in_the_forms_units(client: TestClient) -> 
     values = _values(_plan())
     values.update(
         geometry_fin_count="2",
-        disp_main_deploy_ft="9000",
+        disp_main_deploy="9000",
         disp_drag_percent="5,5",
         failure_main_fails_percent="60",
         failure_drogue_fails_percent="50",
@@ -180,7 +181,7 @@ def test_bad_dispersions_and_failures_in_the_forms_units(client: TestClient) -> 
     r = client.post("/assess", data=values)
     assert r.status_code == 422
     assert error_text(r.text, "geometry_fin_count") == "must be at least 3"
-    assert error_text(r.text, "disp_main_deploy_ft") == "must be at most 3,280.84 ft 1σ"
+    assert error_text(r.text, "disp_main_deploy") == "must be at most 3,280.84 ft 1σ"
     assert "write decimals with a point" in error_text(r.text, "disp_drag_percent")
     assert error_text(r.text, "failure_no_recovery_percent") == (
         "the failure probabilities add up to 111 % (over 100 %)"
@@ -191,22 +192,20 @@ def test_bad_dispersions_and_failures_in_the_forms_units(client: TestClient) -> 
 def test_a_plan_without_them_keeps_the_fieldsets_closed(client: TestClient) -> None:
     page = client.get("/").text
     assert '<details id="shape">' in page and '<details id="dispersions">' in page
-    assert (
-        'name="geometry_overall_length_in"' in page and 'name="failure_main_fails_percent"' in page
-    )
+    assert 'name="geometry_overall_length"' in page and 'name="failure_main_fails_percent"' in page
 
 
 CM_SHAPE = {
     "geometry_length_unit": "cm",
-    "geometry_overall_length_in": "180",
-    "geometry_nose_length_in": "40",
-    "geometry_fin_root_chord_in": "20",
-    "geometry_fin_tip_chord_in": "8",
-    "geometry_fin_span_in": "10",
-    "geometry_fin_sweep_in": "10",
-    "geometry_fin_from_tail_in": "0",
-    "rocket_cg_from_nose_in": "105",
-    "motor_position_in": "175",
+    "geometry_overall_length": "180",
+    "geometry_nose_length": "40",
+    "geometry_fin_root_chord": "20",
+    "geometry_fin_tip_chord": "8",
+    "geometry_fin_span": "10",
+    "geometry_fin_sweep": "10",
+    "geometry_fin_from_tail": "0",
+    "rocket_cg_from_nose": "105",
+    "motor_position": "175",
 }
 
 
@@ -220,22 +219,22 @@ def test_the_shape_typed_in_centimetres() -> None:
     assert g.nose_length_m == pytest.approx(0.4) and g.fin_span_m == pytest.approx(0.1)
     assert plan.rocket.cg_from_nose_m == pytest.approx(1.05)
     assert plan.motor is not None and plan.motor.position == pytest.approx(1.75)
-    # the body's own dimensions stay in inches (their own fixed unit)
-    assert plan.rocket.body_diameter_m == pytest.approx(0.098, rel=1e-5)
+    # the body's own dimensions stay in the system's unit (inches, to 0.001 in)
+    assert plan.rocket.body_diameter_m == pytest.approx(0.098, abs=0.00001 * 25.4 / 2)
 
 
 def test_the_chosen_unit_in_the_messages(client: TestClient) -> None:
     values = _values(_plan())
-    values.update(CM_SHAPE, geometry_overall_length_in="6000", geometry_nose_length_in="7000")
+    values.update(CM_SHAPE, geometry_overall_length="6000", geometry_nose_length="7000")
     r = client.post("/assess", data=values)
     assert r.status_code == 422
-    assert error_text(r.text, "geometry_overall_length_in") == "must be at most 5,000 cm"
-    assert "(cm)" in r.text.split('for="f-geometry_nose_length_in"')[1].split("</label>")[0]
-    values.update(CM_SHAPE, geometry_fin_span_in="1", geometry_fin_root_chord_in="2")
-    values.update(geometry_fin_tip_chord_in="1", geometry_fin_sweep_in="0")
+    assert error_text(r.text, "geometry_overall_length") == "must be at most 5,000 cm"
+    assert "(cm)" in r.text.split('for="f-geometry_nose_length"')[1].split("</label>")[0]
+    values.update(CM_SHAPE, geometry_fin_span="1", geometry_fin_root_chord="2")
+    values.update(geometry_fin_tip_chord="1", geometry_fin_sweep="0")
     r = client.post("/assess", data=values)
     assert r.status_code == 422
-    message = error_text(r.text, "rocket_cg_from_nose_in")
+    message = error_text(r.text, "rocket_cg_from_nose")
     assert message.startswith("unstable:") and "CG 105.0 cm)" in message, message
     values["geometry_length_unit"] = "furlong"
     r = client.post("/assess", data=values)
@@ -247,11 +246,11 @@ def test_a_file_read_into_a_form_in_centimetres_keeps_the_typed_lengths() -> Non
     values.update(CM_SHAPE)
     geometry = k450_plan()["rocket"]["geometry"]
     state = forms.with_ork(values, {"rocket": {"geometry": geometry}})
-    # the file's lengths are written in inches, so the unit is inches and the CG and motor
-    # place typed in centimetres (not in the file) are written again in inches
-    assert state.values["geometry_length_unit"] == "in"
-    assert state.values["geometry_nose_length_in"] == f"{0.4 / INCH:.6g}"
-    assert state.values["rocket_cg_from_nose_in"] == f"{1.05 / INCH:.6g}"
-    assert state.values["motor_position_in"] == f"{1.75 / INCH:.6g}"
+    # the file's lengths are written in the unit chosen (cm), and the CG and motor place
+    # typed in centimetres (not in the file) stay as typed
+    assert state.values["geometry_length_unit"] == "cm"
+    assert state.values["geometry_nose_length"] == "40"
+    assert state.values["rocket_cg_from_nose"] == CM_SHAPE["rocket_cg_from_nose"]
+    assert state.values["motor_position"] == CM_SHAPE["motor_position"]
     plan = forms.plan_from_form(state.values)[0]
     assert plan.rocket.cg_from_nose_m == pytest.approx(1.05, rel=1e-5)

@@ -65,9 +65,9 @@ def test_form_opens_filled_with_the_example(client: TestClient) -> None:
     assert response.status_code == 200
     page = response.text
     assert 'value="BROHP 2006 spreadsheet example"' in field_tag(page, "site_name")
-    assert 'value="24000"' in field_tag(page, "flight_apogee_ft")
-    assert 'value="750"' in field_tag(page, "site_elevation_ft")
-    assert 'value="60"' in field_tag(page, "main_diameter_in")
+    assert 'value="24000"' in field_tag(page, "flight_apogee")
+    assert 'value="750"' in field_tag(page, "site_elevation")
+    assert 'value="60"' in field_tag(page, "main_diameter")
     # the F214 table: seven levels, the VRB tick on 2,000 ft
     assert len(re.findall(r'name="wind_altitude_\d+"', page)) == 7
     assert "checked" in field_tag(page, "wind_variable_4")
@@ -92,8 +92,12 @@ def test_first_page_shows_the_example_answer(client: TestClient) -> None:
     api = client.post("/api/v1/assess", json=example_plan()).json()
     words = {"go": "GO", "no_go": "NO GO", "judgement": "RSO JUDGEMENT"}[api["decision"]["status"]]
     assert f"Example as it stands: {words}" in page
+    # each finding in the page's words and units (the form's labels for plan paths)
+    us = unitsys.Units("us")
     for finding in api["decision"]["findings"]:
-        assert finding["message"] in page
+        shown = html.unescape(re.sub(r"<[^>]+>", "", str(unitsys.words(us, finding["message"]))))
+        assert shown in re.sub(r"<[^>]+>", "", page)
+    assert "flight.surface_wind_ms" not in page
 
 
 def test_pages_link_only_to_this_server(client: TestClient) -> None:
@@ -105,15 +109,23 @@ def test_pages_link_only_to_this_server(client: TestClient) -> None:
         assert all(ref.startswith(("/", "#", "data:")) for ref in refs), refs
 
 
-def test_form_round_trip_gives_the_example_plan(plan: dict[str, Any]) -> None:
-    state = forms.form_from_plan(plan)
+def _significant(value: str) -> float:
+    return float(f"{float(value):.5g}")
+
+
+@pytest.mark.parametrize("system", ["us", "metric"])
+def test_form_round_trip_gives_the_example_plan(plan: dict[str, Any], system: str) -> None:
+    state = forms.form_from_plan(plan, system)  # type: ignore[arg-type]
     parsed, _ = forms.plan_from_form(state.values)
     expected = Plan.model_validate(plan)
     got = parsed.model_dump()
     want = expected.model_dump()
-    # the form writes 750 ft and reads it back: the SI value may differ in the last bit
-    assert json.loads(json.dumps(got), parse_float=lambda s: round(float(s), 9)) == json.loads(
-        json.dumps(want), parse_float=lambda s: round(float(s), 9)
+    if system == "metric":  # the wind table in m and m/s, to 1 m and 0.1 m/s
+        got.pop("wind"), want.pop("wind")
+    # the form writes 750 ft (8 kg as 17.637 lb) and reads it back: the SI value may differ
+    # within the field's step (5 significant digits here)
+    assert json.loads(json.dumps(got), parse_float=_significant) == json.loads(
+        json.dumps(want), parse_float=_significant
     )
 
 
@@ -129,28 +141,36 @@ def test_form_round_trip_of_every_way_and_unit(plan: dict[str, Any]) -> None:
         }
     )
     plan["wind"].update({"speed_unit": "ms", "direction": "toward", "altitude_unit": "m"})
+    # a wind in m and m/s is shown in a metric form as it is (a US form: in ft and kt)
+    state = forms.form_from_plan(plan, "metric")
+    assert state.value("drogue_way") == "rate" and state.value("drogue_rate") == "24.4"
+    assert state.value("main_way") == "cd_area" and state.value("main_cd_area") == "0.929"
+    assert state.value("wind_altitude_0") == "24000" and state.value("wind_speed_0") == "25"
+    assert forms.form_from_plan(plan).value("wind_altitude_0") == "78740"
     state = forms.form_from_plan(plan)
-    assert state.value("drogue_way") == "rate" and state.value("drogue_rate_fps") == "80"
-    assert state.value("main_way") == "cd_area" and state.value("main_cd_area_sqft") == "10"
+    assert state.value("drogue_way") == "rate" and state.value("drogue_rate") == "80"
+    assert state.value("main_way") == "cd_area" and state.value("main_cd_area") == "10"
     assert state.value("flight_launch_time") == "2026-06-13T11:00"
     parsed, _ = forms.plan_from_form(state.values)
     assert parsed.rocket.drogue is not None and parsed.rocket.main is not None
     assert parsed.rocket.drogue.descent_rate_ms == pytest.approx(24.384)
     assert parsed.rocket.main.cd_area_m2 == pytest.approx(0.9290304)
+    assert parsed.site.distance_to_nearest_dwelling_m == pytest.approx(4000.0, abs=0.02)
     assert parsed.flight.launch_time is not None
     assert parsed.flight.launch_time.isoformat() == "2026-06-13T11:00:00+00:00"
     assert parsed.site.lat == 51.45 and parsed.site.lon == -2.58
     assert parsed.wind is not None
     assert (parsed.wind.speed_unit, parsed.wind.direction, parsed.wind.altitude_unit) == (
-        "ms",
+        "kt",
         "toward",
-        "m",
+        "ft",
     )
+    assert parsed.wind.levels[0].altitude == 78740  # 24,000 m to the foot
 
 
 def test_form_units_convert_to_si() -> None:
     values = example_form()
-    values.update({"rocket_mass": "20", "rocket_mass_unit": "lb", "flight_apogee_ft": "10 000"})
+    values.update({"rocket_mass": "20", "rocket_mass_unit": "lb", "flight_apogee": "10 000"})
     parsed, _ = forms.plan_from_form(values)
     assert parsed.rocket.dry_mass_kg == pytest.approx(20 * 0.45359237)
     assert parsed.flight.apogee_m_agl == pytest.approx(3048.0)
@@ -161,7 +181,7 @@ def test_form_units_convert_to_si() -> None:
 
 def test_blank_optional_fields_take_the_defaults() -> None:
     values = example_form()
-    for name in ("atm_rho0", "atm_t0_k", "atm_lapse_k_per_km", "sim_samples", "sim_layer_ft"):
+    for name in ("atm_rho0", "atm_t0_k", "atm_lapse_k_per_km", "sim_samples", "sim_layer"):
         values[name] = ""
     parsed, _ = forms.plan_from_form(values)
     assert parsed.atmosphere.rho0_kgm3 == 1.225 and parsed.atmosphere.lapse_k_per_m == 0.008
@@ -265,16 +285,16 @@ def test_bad_value_comes_back_kept_marked_and_explained(client: TestClient) -> N
     assert "must be at least 0" in error_text(page, "wind_speed_2")
     # the other fields are as the user left them, and not marked
     assert 'value="My field"' in field_tag(page, "site_name")
-    assert "aria-invalid" not in field_tag(page, "flight_apogee_ft")
+    assert "aria-invalid" not in field_tag(page, "flight_apogee")
     assert 'id="error-summary"' in page and "Traceback" not in page
 
 
 @pytest.mark.parametrize(
     ("changes", "field", "words"),
     [
-        ({"flight_apogee_ft": ""}, "flight_apogee_ft", "required"),
-        ({"flight_apogee_ft": "24,00"}, "flight_apogee_ft", "comma separates thousands"),
-        ({"flight_main_deploy_ft": "30000"}, "flight_main_deploy_ft", "above the apogee"),
+        ({"flight_apogee": ""}, "flight_apogee", "required"),
+        ({"flight_apogee": "24,00"}, "flight_apogee", "comma separates thousands"),
+        ({"flight_main_deploy": "30000"}, "flight_main_deploy", "above the apogee"),
         ({"site_lat": "51.4"}, "site_lon", "missing"),
         ({"site_lat": "95", "site_lon": "1"}, "site_lat", "at most 90 deg N"),
         ({"sim_samples": "2.5"}, "sim_samples", "whole number"),
@@ -309,7 +329,7 @@ def test_samples_over_the_server_cap_open_the_simulation_block(client: TestClien
 
 def test_bad_input_twin_names_the_plan_fields(client: TestClient) -> None:
     values = example_form()
-    values.update({"rocket_mass": "-1", "flight_apogee_ft": "x"})
+    values.update({"rocket_mass": "-1", "flight_apogee": "x"})
     response = client.post("/assess.json", data=values)
     assert response.status_code == 422
     fields = {e["field"] for e in response.json()["errors"]}
@@ -585,7 +605,7 @@ def test_wind_validity_reaches_the_plan() -> None:
 def test_an_empty_submission_names_each_required_field_in_form_words(client: TestClient) -> None:
     response = client.post("/assess", data={})
     assert response.status_code == 422
-    for name in ("site_elevation_ft", "rocket_mass", "flight_apogee_ft", "main_diameter_in"):
+    for name in ("site_elevation", "rocket_mass", "flight_apogee", "main_diameter"):
         assert 'aria-invalid="true"' in field_tag(response.text, name), name
         assert "required" in error_text(response.text, name)
     assert "diameter_m and cd" not in response.text  # no plan-speak for an empty parachute
@@ -628,7 +648,8 @@ def test_a_plan_edited_on_the_form_keeps_what_the_form_does_not_show(
     plan["wind"]["levels"][0].update({"sigma_speed": 3.0, "temperature_c": -30.0})
     form_page = client.post("/edit", data={"plan_json": json.dumps(plan)})
     assert form_page.status_code == 200
-    assert "ballistic, flight.apogee_offset_east_m, wind.station" in form_page.text
+    banner = "the ballistic settings, the apogee&#39;s offset east, the wind&#39;s station"
+    assert banner in form_page.text
     hidden = {
         m.group(1): html.unescape(m.group(2))
         for m in re.finditer(r'<input type="hidden" name="([^"]+)" value="([^"]*)"', form_page.text)
@@ -661,7 +682,7 @@ M1000-TS 98 900 0 4.0 7.5 RSOTest
 
 def test_a_motor_file_gives_the_numeric_trajectory(client: TestClient) -> None:
     values = example_form()
-    values.update({"flight_rail_length_ft": "20", "ballistic_method": "numeric"})
+    values.update({"flight_rail_length": "20", "ballistic_method": "numeric"})
     files = {"motor_file": ("m1000.eng", MOTOR_ENG, "text/plain")}
     answer = client.post("/assess.json", data=values, files=files)
     assert answer.status_code == 200, answer.text[:500]
@@ -674,7 +695,7 @@ def test_a_motor_file_gives_the_numeric_trajectory(client: TestClient) -> None:
 
 def test_a_bad_motor_file_is_marked_on_its_field(client: TestClient) -> None:
     values = example_form()
-    values["flight_rail_length_ft"] = "20"
+    values["flight_rail_length"] = "20"
     files = {"motor_file": ("bad.eng", "not a motor file\n", "text/plain")}
     response = client.post("/assess", data=values, files=files)
     assert response.status_code == 422
@@ -687,7 +708,7 @@ def test_a_bad_motor_file_is_marked_on_its_field(client: TestClient) -> None:
 
 def test_range_curve_shows_the_nearest_dwelling_and_the_angle_limit(client: TestClient) -> None:
     values = example_form()
-    values["site_dwelling_m"] = "4000"
+    values["site_dwelling"] = "13,123"  # ft: 4.00 km
     values["units"] = "metric"  # the page's unit switch: the range in km
     response = client.post("/assess", data=values)
     assert response.status_code == 200
@@ -713,7 +734,7 @@ def test_safety_codes_and_warnings_name_the_form_fields_on_the_page(client: Test
     # exit velocity: the answer asks for them by plan path (the API's contract); the page
     # asks by the form's labels.
     values = example_form()
-    values["flight_surface_wind_kt"] = "10"
+    values["flight_surface_wind"] = "10"
     answer = client.post("/assess.json", data=values).json()
     codes = [c["message"] for c in answer["ballistic"]["safety_codes"]]
     asked = [m for m in codes + answer["warnings"] if "give site." in m or "give flight." in m]
@@ -797,7 +818,7 @@ def test_assess_and_its_twins_need_the_pages_csrf_token(client: TestClient) -> N
 def test_a_latin1_motor_file_is_read_by_the_form_as_by_the_api(client: TestClient) -> None:
     # The API's upload took Latin-1 while the form refused it ("not UTF-8 text"): one decoder.
     values = example_form()
-    values.update({"flight_rail_length_ft": "20", "ballistic_method": "numeric"})
+    values.update({"flight_rail_length": "20", "ballistic_method": "numeric"})
     latin1 = MOTOR_ENG.replace("made up", "made up by M\u00fcller").encode("latin-1")
     files = {"motor_file": ("m1000.eng", latin1, "text/plain")}
     answer = client.post("/assess.json", data=values, files=files)

@@ -82,13 +82,14 @@ def test_the_file_fills_and_marks_the_form(client: TestClient) -> None:
     page = r.text
     filled = _form_values(page)
     assert filled["rocket_name"] == "Test K rocket"
-    assert filled["rocket_mass"] == "5.5" and filled["rocket_mass_unit"] == "kg"
-    assert filled["rocket_body_diameter_in"] == "4"  # 0.1016 m
-    assert filled["flight_apogee_ft"] == f"{2500 / 0.3048:.6g}"
+    # in the mass unit the form has (lb on a US form)
+    assert filled["rocket_mass"] == f"{5.5 / 0.45359237:.3f}" and filled["rocket_mass_unit"] == "lb"
+    assert filled["rocket_body_diameter"] == "4"  # 0.1016 m
+    assert filled["flight_apogee"] == f"{2500 / 0.3048:.1f}"
     assert filled["drogue_way"] == "size" and filled["drogue_cd"] == "0.8"
     assert filled["site_name"] == "Typed site"  # not in the file: kept as typed
     marked = set(re.findall(r'class="from-file" id="m-([^"]+)"', page))
-    assert {"rocket_mass", "flight_apogee_ft", "site_lat", "drogue_way", "main_cd"} <= marked
+    assert {"rocket_mass", "flight_apogee", "site_lat", "drogue_way", "main_cd"} <= marked
     assert "site_name" not in marked
     assert 'id="ork-notes"' in page and "Cd &#39;auto&#39; read as 0.8" in page
     extras = json.loads(filled["plan_extras"])
@@ -96,8 +97,8 @@ def test_the_file_fills_and_marks_the_form(client: TestClient) -> None:
     assert extras["rocket.drag_curve"][0][0] < 0.05
     # no curve in a 1.10 file: the motor's place waits in its field for the .eng
     assert "motor" not in extras
-    assert filled["motor_position_in"] == f"{1.51 / INCH:.6g}" and "motor_position_in" in marked
-    assert f"aft end {1.51 / 0.0254:.6g} in from the nose" in page and "upload its .eng" in page
+    assert filled["motor_position"] == f"{1.51 / INCH:.3f}" and "motor_position" in marked
+    assert f"aft end {1.51 / 0.0254:.3f} in from the nose" in page and "upload its .eng" in page
     # the shape is in its fields now (marked as from the file), not carried unseen
     assert "rocket.geometry" not in extras and filled["geometry_fin_count"] == "4"
     assert "geometry_fin_count" in marked

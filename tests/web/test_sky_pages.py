@@ -36,7 +36,7 @@ def _figures(page: str) -> dict[str, Any]:
 def test_a_metar_pasted_on_the_form_is_in_the_decision_and_the_sky_panel(
     client: TestClient,
 ) -> None:
-    values = _form(weather_metar=METAR, waiver_reference="WSA 26-01", waiver_radius_nm="20")
+    values = _form(weather_metar=METAR, waiver_reference="WSA 26-01", waiver_radius="20")
     answer = client.post("/assess.json", data=values).json()
     rules = {f["rule"] for f in answer["decision"]["findings"] if f["severity"] == "no_go"}
     assert {"cloud", "surface_wind"} <= rules
@@ -54,10 +54,10 @@ def test_a_metar_pasted_on_the_form_is_in_the_decision_and_the_sky_panel(
 
 def test_typed_sky_fields_convert_their_units(client: TestClient) -> None:
     values = _form(
-        weather_cloud_base_ft="30000",
-        weather_visibility_sm="4",
-        weather_gust_kt="10",
-        waiver_ceiling_ft="40000",
+        weather_cloud_base="30000",
+        weather_visibility="4",
+        weather_gust="10",
+        waiver_ceiling="40000",
     )
     answer = client.post("/assess.json", data=values).json()
     weather = answer["sky"]["weather"]

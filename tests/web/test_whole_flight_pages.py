@@ -68,7 +68,7 @@ def test_edit_keeps_the_whole_flight_fields(page: str, client: TestClient) -> No
     values = dict(forms.form_from_plan(json.loads(plan_json)).values)
     assert "rocket.geometry" not in json.loads(values["plan_extras"])
     assert values["geometry_nose_shape"] == "ogive" and values["geometry_fin_count"] == "3"
-    assert values["rocket_cg_from_nose_in"] == f"{1.05 / INCH:.6g}"
+    assert values["rocket_cg_from_nose"] == f"{1.05 / INCH:.3f}"
     assert 'name="geometry_fin_count"' in edit.text and '<details id="shape" open>' in edit.text
 
 
