@@ -65,6 +65,8 @@ def _form_page(
 ) -> HTMLResponse:
     error_names = set(state.errors)
     context = {
+        # the form speaks the system its numbers are typed in (its hidden ``form_units`` field)
+        "u": unitsys.Units(forms.system_of(state.values)),
         "active": "form",
         "example": example,
         "form": state,
@@ -87,7 +89,7 @@ def _form_page(
         "wind_formats": wind_service.FORMATS,
         "speed_label": forms.SPEED_LABELS.get(state.value("wind_speed_unit"), "kt"),
         "label": forms.field_label,
-        "extras_names": sorted(forms.extras_of(state.values)),
+        "extras_names": forms.extras_words(state.values),
         "extra_motor": forms.extras_of(state.values).get("motor") or {},
         "open_atmosphere": any(n.startswith("atm_") for n in error_names),
         "open_simulation": any(n.startswith(("sim_", "zones_")) for n in error_names),
@@ -123,7 +125,8 @@ async def form_page(request: Request) -> Response:
         decision = twin["answer"]["decision"]
         words, meaning = STATUS_WORDS[decision["status"]]
         example = {"decision": decision, "words": words, "meaning": meaning}
-        return _form_page(request, forms.form_from_plan(twin["plan"]), example=example)
+        state = forms.form_from_plan(twin["plan"], unitsys.for_request(request).system)
+        return _form_page(request, state, example=example)
 
     return respond(request, twin, page, twin="/index.json")
 
@@ -172,7 +175,8 @@ async def _plan_from_request(request: Request) -> tuple[Plan, dict[str, str]]:
     text = form.get("plan_json")
     if isinstance(text, str):
         plan = plan_from_json_text(text)
-        return plan, forms.form_from_plan(plan.model_dump(mode="json")).values
+        system = unitsys.for_request(request).system
+        return plan, forms.form_from_plan(plan.model_dump(mode="json"), system).values
     values, uploads, upload_errors = await _read_form(form)
     try:
         plan, _state = forms.plan_from_form(
@@ -254,6 +258,8 @@ async def _assess(request: Request, settings: SettingsDep, runner: RunnerDep) ->
     def page() -> Response:
         # render_form_page: the results page's Save form carries a CSRF token.
         context = {**results.context(), "u": units, "unit_systems": unitsys.SYSTEMS}
+        # what the form itself says (a motor position typed with no thrust curve)
+        context["warnings"] = [*forms.form_warnings(values, plan), *context["warnings"]]
         response = render_form_page(request, "results.html", context, 200)
         if choice in unitsys.SYSTEMS:
             unitsys.remember(response, units)
@@ -402,7 +408,10 @@ async def edit_page(request: Request) -> Response:
     return respond(
         request,
         data,
-        lambda: _form_page(request, forms.form_from_plan(plan.model_dump(mode="json"))),
+        lambda: _form_page(
+            request,
+            forms.form_from_plan(plan.model_dump(mode="json"), unitsys.for_request(request).system),
+        ),
     )
 
 
