@@ -256,3 +256,43 @@ def test_the_old_field_names_still_read(client: TestClient) -> None:
     page = client.post("/form/from-wind", data={"wind_json": wind, "form_values": json.dumps(old)})
     assert page.status_code == 200
     assert _form_values(page.text)["flight_apogee"] == "24000"
+
+
+def test_a_wind_text_read_into_a_metric_form_is_in_metres(client: TestClient) -> None:
+    from tests.web.test_pages import F214_TEXT
+
+    values = _form_values(_form(client, "metric"))
+    values.update(site_name="Kept", wind_text_format="f214", wind_text=F214_TEXT)
+    page = client.post("/form/wind", data=values)
+    assert page.status_code == 200
+    read = _form_values(page.text)
+    assert read["form_units"] == "metric" and read["site_name"] == "Kept"
+    assert read["flight_apogee"] == values["flight_apogee"]  # the rest as typed
+    assert (read["wind_altitude_unit"], read["wind_speed_unit"]) == ("m", "ms")
+    rows = sorted(
+        {m.group(1) for k in read if (m := re.match(r"wind_altitude_(\d+)$", k))}, key=int
+    )
+    # the F214's 24,000 ft and 40 kt, to 1 m and 0.1 m/s
+    assert read[f"wind_altitude_{rows[0]}"] == "7315"
+    assert read[f"wind_speed_{rows[0]}"] == f"{40 * KT:.1f}"
+    # the profile from the wind page into a form that has none kept: the example, metric
+    wind = json.dumps(example_plan()["wind"])
+    page = client.post("/form/from-wind", data={"wind_json": wind})
+    example = _form_values(page.text)
+    assert example["form_units"] == "metric" and example["flight_apogee"] == "7315.2"
+    assert example["wind_speed_unit"] == "ms" and example["wind_altitude_0"] == "7315"
+
+
+def test_an_openrocket_file_into_a_metric_form(client: TestClient) -> None:
+    from tests.web.test_pages_ork import Design, _read, ork_bytes
+
+    values = _form_values(_form(client, "metric"))
+    page = _read(client, values, ork_bytes(Design()))
+    assert page.status_code == 200, page.text[:300]
+    filled = _form_values(page.text)
+    assert filled["form_units"] == "metric"
+    assert filled["rocket_mass"] == "5.5" and filled["rocket_mass_unit"] == "kg"
+    assert filled["rocket_body_diameter"] == "10.16"  # 0.1016 m in cm
+    assert filled["flight_apogee"] == "2500"
+    assert filled["motor_position"] == "151" and filled["geometry_length_unit"] == "cm"
+    assert "(m)" in _label(page.text, "flight_rail_length")
