@@ -1,12 +1,13 @@
 """The whole flight's inputs (issue 11) as rows of the results page's "Inputs" table, in
-the form's words and units (inches from the nose tip, percent), so the printed page says
-what the flight was flown with; nothing when the plan flies no ascent and gives none of it.
+the form's words and the page's units (inches or cm from the nose tip, ft or m, percent),
+so the printed page says what the flight was flown with; nothing when the plan flies no
+ascent and gives none of it.
 """
 
 from __future__ import annotations
 
+from app.quantities import Units
 from app.schemas.plan import Dispersion, FailureModes, Plan
-from app.units import FT, INCH
 
 ASCENT_WORDS = {
     "rigid_body": "rigid body (attitude, weathercocking)",
@@ -15,29 +16,34 @@ ASCENT_WORDS = {
 }
 
 
-def _inches(metres: float) -> str:
-    return f"{metres / INCH:,.1f} in"
+_US = Units("us")
+
+
+def _length(metres: float, u: Units = _US) -> str:
+    """A length of the rocket: inches or centimetres, to a tenth."""
+    return u.small(metres, 1)
 
 
 def _percent(fraction: float) -> str:
     return f"{fraction * 100:g} %"
 
 
-def _shape_words(plan: Plan) -> str:
+def _shape_words(plan: Plan, u: Units = _US) -> str:
     g = plan.rocket.geometry
     if g is None:
         return "not given"
     return (
-        f"{_inches(g.overall_length_m)} overall; {g.nose_shape.replace('_', ' ')} nose "
-        f"{_inches(g.nose_length_m)}; {g.fin_count} fins, root {_inches(g.fin_root_chord_m)}, "
-        f"tip {_inches(g.fin_tip_chord_m)}, span {_inches(g.fin_span_m)}, sweep "
-        f"{_inches(g.fin_sweep_m)}, {_inches(g.fin_from_tail_m)} from the tail"
+        f"{_length(g.overall_length_m, u)} overall; {g.nose_shape.replace('_', ' ')} nose "
+        f"{_length(g.nose_length_m, u)}; {g.fin_count} fins, root "
+        f"{_length(g.fin_root_chord_m, u)}, tip {_length(g.fin_tip_chord_m, u)}, span "
+        f"{_length(g.fin_span_m, u)}, sweep {_length(g.fin_sweep_m, u)}, "
+        f"{_length(g.fin_from_tail_m, u)} from the tail"
     )
 
 
-def _mass_words(plan: Plan) -> str:
+def _mass_words(plan: Plan, u: Units = _US) -> str:
     r = plan.rocket
-    cg = "CG not given" if r.cg_from_nose_m is None else f"CG {_inches(r.cg_from_nose_m)}"
+    cg = "CG not given" if r.cg_from_nose_m is None else f"CG {_length(r.cg_from_nose_m, u)}"
     inertia = (
         "pitch inertia not given (a uniform rod)"
         if r.pitch_inertia_kgm2 is None
@@ -49,16 +55,16 @@ def _mass_words(plan: Plan) -> str:
     return words
 
 
-def _motor_words(plan: Plan) -> str:
+def _motor_words(plan: Plan, u: Units = _US) -> str:
     m = plan.motor
     if m is None:
         return "none"
     name = m.designation or ("an uploaded motor" if m.motor_id else "from its .eng file")
-    place = "flush with the tail" if m.position is None else f"aft end {_inches(m.position)}"
+    place = "flush with the tail" if m.position is None else f"aft end {_length(m.position, u)}"
     return f"{name}, {place} from the nose" if m.position is not None else f"{name}, {place}"
 
 
-def _dispersion_words(d: Dispersion | None) -> str:
+def _dispersion_words(d: Dispersion | None, u: Units = _US) -> str:
     if d is None:
         return "the documented defaults (docs/whole-flight.md)"
     return (
@@ -66,7 +72,7 @@ def _dispersion_words(d: Dispersion | None) -> str:
         f"{d.dry_mass_percent:g} %, drag {d.drag_percent:g} %, launch angle "
         f"{d.launch_angle_deg:g}°, rail azimuth {d.launch_azimuth_deg:g}°, thrust "
         f"misalignment {d.thrust_misalignment_deg:g}°, parachute Cd "
-        f"{d.parachute_cd_percent:g} %, main deployment {d.main_deploy_m / FT:,.0f} ft, "
+        f"{d.parachute_cd_percent:g} %, main deployment {u.height(d.main_deploy_m)}, "
         f"drogue delay {d.drogue_delay_s:g} s"
     )
 
@@ -83,8 +89,10 @@ def _failure_words(plan: Plan) -> str:
     return words + ("" if risk is None else f"; no go at a risk of {_percent(risk)}")
 
 
-def whole_flight_rows(plan: Plan) -> list[tuple[str, str]]:
-    """The rows, or [] for a plan that flies no ascent and gives none of its inputs."""
+def whole_flight_rows(plan: Plan, u: Units | None = None) -> list[tuple[str, str]]:
+    """The rows in ``u``'s units (US without), or [] for a plan that flies no ascent and
+    gives none of its inputs."""
+    u = u or _US
     r = plan.rocket
     given = (
         r.geometry,
@@ -99,9 +107,9 @@ def whole_flight_rows(plan: Plan) -> list[tuple[str, str]]:
         return []
     return [
         ("Ascent model", ASCENT_WORDS[plan.ascent_model]),
-        ("Motor", _motor_words(plan)),
-        ("Rocket shape", _shape_words(plan)),
-        ("CG and inertia", _mass_words(plan)),
-        ("Dispersions (1σ)", _dispersion_words(plan.dispersion)),
+        ("Motor", _motor_words(plan, u)),
+        ("Rocket shape", _shape_words(plan, u)),
+        ("CG and inertia", _mass_words(plan, u)),
+        ("Dispersions (1σ)", _dispersion_words(plan.dispersion, u)),
         ("Recovery failures", _failure_words(plan)),
     ]

@@ -167,6 +167,12 @@ def test_the_inputs_say_what_the_flight_was_flown_with(answer_and_pages: dict[st
     assert "pitch inertia not given (a uniform rod)" in rows["CG and"]
     assert "the documented defaults" in rows["Dispersions (1σ)"]
     assert rows["Recovery failures"].endswith("no recovery 1 % (the defaults)")
+    # the metric page: the same lengths in centimetres (1.8 m, 0.4 m, 0.2 m, CG 1.05 m)
+    metric = answer_and_pages["metric"].split('<table class="inputs">')[1].split("</table>")[0]
+    words = {" ".join(r.split()[:2]): " ".join(r.split()) for r in _rows(metric)}
+    assert "180.0 cm overall; ogive nose 40.0 cm; 3 fins, root 20.0 cm" in words["Rocket shape"]
+    assert words["CG and"].startswith("CG and inertia CG 105.0 cm from the nose")
+    assert " in " not in words["Rocket shape"] + words["CG and"]
 
 
 def test_a_plan_without_the_whole_flight_has_no_such_inputs(client: TestClient) -> None:
