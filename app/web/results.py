@@ -422,7 +422,7 @@ def input_rows(plan: Plan, u: Units | None = None) -> list[tuple[str, str]]:
             f"{sim.error_model} errors",
         ),
     ]
-    return rows + whole_flight_rows(plan)
+    return rows + whole_flight_rows(plan, u)
 
 
 def wind_rows(plan: Plan, u: Units | None = None) -> dict[str, Any] | None:
