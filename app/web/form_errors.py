@@ -21,6 +21,7 @@ from app.web.form_fields import (
     SHAPE_LENGTHS,
     SHAPE_UNIT_NAME,
     SHAPE_UNITS,
+    SYSTEM_CHOICES,
     WIND_COLUMN_WORDS,
     WIND_COLUMNS,
     WIND_NAME,
@@ -156,8 +157,10 @@ _PHRASES = (
 
 def shape_unit(values: Mapping[str, str]) -> tuple[float, str]:
     """The unit the shape's lengths are typed in (its factor to metres and its name):
-    the choice beside them, inches when there is none (or an unknown one)."""
-    chosen = (values.get(SHAPE_UNIT_NAME) or "in").strip()
+    the choice beside them, the form's system's own when there is none (in / cm), inches
+    for an unknown one (marked on its select)."""
+    default = SYSTEM_CHOICES[system_of(values)][SHAPE_UNIT_NAME]
+    chosen = (values.get(SHAPE_UNIT_NAME) or default).strip()
     return (SHAPE_UNITS[chosen], chosen) if chosen in SHAPE_UNITS else (INCH, "in")
 
 

@@ -270,6 +270,8 @@ def plan_data_from_form(
     got = Collector(values)
     mass_unit = got.text("rocket_mass_unit") or "kg"
     mass_factor = MASS_UNITS.get(mass_unit, 1.0)
+    if mass_unit not in MASS_UNITS:
+        got.errors.append(("rocket_mass_unit", "rocket.dry_mass_kg", "choose kg or lb"))
     length_factor = shape_unit(values)[0]
     if got.text(SHAPE_UNIT_NAME) not in ("", *SHAPE_UNITS):
         message = f"choose {', '.join(SHAPE_UNITS)}"

@@ -296,3 +296,25 @@ def test_an_openrocket_file_into_a_metric_form(client: TestClient) -> None:
     assert filled["flight_apogee"] == "2500"
     assert filled["motor_position"] == "151" and filled["geometry_length_unit"] == "cm"
     assert "(m)" in _label(page.text, "flight_rail_length")
+
+
+def test_a_unit_choice_is_never_guessed(client: TestClient) -> None:
+    values = _form_values(_form(client, "metric"))
+    values["rocket_mass_unit"] = "stone"
+    response = client.post("/assess", data=values)
+    assert response.status_code == 422
+    assert error_text(response.text, "rocket_mass") == "choose kg or lb"
+    # a shape typed with no length unit sent: the form's system's own (cm on a metric form)
+    values = _form_values(_form(client, "metric"))
+    values.pop("geometry_length_unit")
+    values.update(
+        geometry_overall_length="180",
+        geometry_nose_length="40",
+        geometry_fin_count="3",
+        geometry_fin_root_chord="20",
+        geometry_fin_tip_chord="10",
+        geometry_fin_span="10",
+    )
+    plan, _ = forms.plan_from_form(values)
+    assert plan.rocket.geometry is not None
+    assert plan.rocket.geometry.overall_length_m == pytest.approx(1.8)
