@@ -140,7 +140,7 @@ UPLOADS = {"features_file": "features", "motor_file": "motor"}
 UPLOAD_KINDS = {"features_file": "GeoJSON", "motor_file": "a RASP .eng motor"}
 
 
-async def _read_form(
+async def read_form(
     form: FormData,
 ) -> tuple[dict[str, str], dict[str, str], list[FieldError]]:
     """The typed values, the uploaded files' text by field, and upload errors."""
@@ -177,7 +177,7 @@ async def _plan_from_request(request: Request) -> tuple[Plan, dict[str, str]]:
         plan = plan_from_json_text(text)
         system = unitsys.for_request(request).system
         return plan, forms.form_from_plan(plan.model_dump(mode="json"), system).values
-    values, uploads, upload_errors = await _read_form(form)
+    values, uploads, upload_errors = await read_form(form)
     try:
         plan, _state = forms.plan_from_form(
             values, uploads.get("features_file"), uploads.get("motor_file")
@@ -304,7 +304,7 @@ async def form_read_wind(request: Request, runner: RunnerDep) -> Response:
     """
     form = await request.form()
     check_page_write(request, form, login=False)
-    values, _uploads, _errors = await _read_form(form)
+    values, _uploads, _errors = await read_form(form)
     rows = forms.wind_rows_in(values)
     moment = forms.parse_time(values.get("flight_launch_time", ""))
     try:
@@ -349,7 +349,7 @@ async def form_read_ork(request: Request, settings: SettingsDep) -> Response:
     assessed or stored. JSON twin (``Accept``): the answer of ``POST /api/v1/ork/parse``."""
     form = await request.form()
     check_page_write(request, form, login=False)
-    values, _uploads, _errors = await _read_form(form)
+    values, _uploads, _errors = await read_form(form)
     rows = forms.wind_rows_in(values)
     upload = form.get("ork_file")
     status = 422

@@ -28,7 +28,7 @@ from app.examples import example_plan
 from app.schemas.plan import Wind
 from app.web import forms, unitsys
 from app.web.auth import check_page_write
-from app.web.pages import _error_page, _form_page, _read_form
+from app.web.pages import _error_page, _form_page, read_form
 
 router = APIRouter(include_in_schema=False)
 
@@ -85,7 +85,7 @@ async def form_in_units(request: Request) -> Response:
     """The typed form in the system of ``units_to`` (us or metric), numbers converted."""
     form = await request.form()
     check_page_write(request, form, login=False)
-    values, _uploads, _errors = await _read_form(form)
+    values, _uploads, _errors = await read_form(form)
     target = values.pop("units_to", "")
     if target not in unitsys.SYSTEMS:
         errors = [FieldError("units_to", "choose us or metric")]
