@@ -108,6 +108,13 @@ def test_a_trickled_body_is_cut_off_with_408(tmp_path: Path) -> None:
             start = time.monotonic()
             answer = s.recv(4096)
             waited = time.monotonic() - start
+            # The head and the body may come in separate packets on a busy machine: read
+            # on until the server closes or the body is in.
+            while b"did not arrive" not in answer:
+                more = s.recv(4096)
+                if not more:
+                    break
+                answer += more
     assert answer.startswith(b"HTTP/1.1 408"), answer[:200]
     assert b"did not arrive within 0.5 s" in answer
     assert 0.4 < waited < 5
