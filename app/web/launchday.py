@@ -43,6 +43,20 @@ def _text(value: object) -> str:
     return value.strip() if isinstance(value, str) else ""
 
 
+def _results_plan(form: Any, missing: str) -> Plan:
+    """The plan a results page's form carries (its hidden plan_json), validated."""
+    text = _text(form.get("plan_json"))
+    if not text:
+        raise PlanError.single("plan_json", missing)
+    return validate(Plan, jsonsafe.loads(text, "plan_json"))
+
+
+def _refused(request: Request, title: str, message: str, exc: PlanError) -> Response:
+    """The error page (422) for a results form that was refused, its fields named."""
+    context = {"title": title, "message": message, "errors": exc.errors, "status_code": 422}
+    return render(request, "error.html", context, 422)
+
+
 @router.post("/results/save", response_class=HTMLResponse, include_in_schema=False)
 async def save_results(
     request: Request, store: StoreDep, runner: RunnerDep, settings: SettingsDep
@@ -50,22 +64,14 @@ async def save_results(
     form = await request.form()
     check_page_write(request, form)
     try:
-        text = _text(form.get("plan_json"))
-        if not text:
-            raise PlanError.single("plan_json", "no plan was sent: save from a results page")
-        plan = validate(Plan, jsonsafe.loads(text, "plan_json"))
+        plan = _results_plan(form, "no plan was sent: save from a results page")
         name = _text(form.get("name")) or service.default_plan_name(plan)
         if len(name) > 200:
             raise PlanError.single("name", f"at most 200 characters (this one has {len(name)})")
         check_sample_cap(plan, settings)
     except PlanError as exc:
-        context = {
-            "title": "The plan was not saved",
-            "message": "Nothing was written. Go back to the results and try again.",
-            "errors": exc.errors,
-            "status_code": 422,
-        }
-        return render(request, "error.html", context, 422)
+        message = "Nothing was written. Go back to the results and try again."
+        return _refused(request, "The plan was not saved", message, exc)
     answer: dict[str, Any] | None = None
     if plan.wind is not None:
         motors = await run_in_threadpool(motors_for, store, plan)
@@ -200,18 +206,10 @@ async def window_from_results(request: Request) -> Response:
     form = await request.form()
     check_page_write(request, form, login=False)
     try:
-        text = _text(form.get("plan_json"))
-        if not text:
-            raise PlanError.single("plan_json", "no plan was sent: open this from a results page")
-        plan = validate(Plan, jsonsafe.loads(text, "plan_json"))
+        plan = _results_plan(form, "no plan was sent: open this from a results page")
     except PlanError as exc:
-        context = {
-            "title": "No plan for the window",
-            "message": "",
-            "errors": exc.errors,
-            "status_code": 422,
-        }
-        return render(request, "error.html", context, 422)
+        message = "The launch window starts from a results page's plan: nothing was run."
+        return _refused(request, "No plan for the window", message, exc)
     pretty = plan.model_dump_json(indent=2, exclude_none=True)
     return wind_page(
         request, "wind_window.html", {"window": None}, {"source": "forecast", "plan": pretty}

@@ -364,6 +364,8 @@ def _chute_words(plan: Plan, which: str, u: Units) -> str:
         return "none"
     if chute.way == "size":
         assert chute.diameter_m is not None
+        if chute.diameter_m <= 0:  # diameter 0 is no canopy: the body and fins tumble
+            return "none (diameter 0): the body and fins fall on their own drag"
         return f"{u.small(chute.diameter_m)}, Cd {chute.cd:g}"
     if chute.way == "cd_area":
         area = chute.cd_area_m2 / FT**2 if u.us else chute.cd_area_m2

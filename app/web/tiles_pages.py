@@ -103,7 +103,16 @@ def _bounds(text: str | None) -> list[float] | None:
         raise PlanError.single("bounds", f"{text!r}: west,south,east,north in degrees") from None
 
 
+# The service names the API's fields; the page says where the area comes from.
+_NO_AREA = (
+    "no flight chosen: open this page from a saved plan (its Prepare offline map button), "
+    "the map then covers that plan's latest zones"
+)
+
+
 def _target_from(settings: Settings, store: Store, values: Any) -> Target:
+    if not any(values.get(k) for k in ("assessment", "plan", "bounds")):
+        raise PlanError.single("plan", _NO_AREA)
     return target_for(
         store,
         settings.tile_max_count,
