@@ -271,7 +271,7 @@ def _page(
         "errors": [e.as_dict() for e in errors or []],
         "error_fields": {e.field for e in errors or []},
         "error_roots": {e.field.split(".")[0] for e in errors or []},
-        "active": "wind",
+        "active": "window" if name == "wind_window.html" else "wind",  # the menu's entry
         "status_words": STATUS_WORDS,
     }
     twin = error_body(errors) if errors else data

@@ -43,6 +43,7 @@ SYSTEMS = ["us", "metric"]
 TOKEN = "screens-test-token-0123456789abcdef"
 PLOT_TIMEOUT_MS = 30_000
 SHOTS = os.environ.get("RSO_SCREENSHOTS")
+WIND_FIXTURES = Path(__file__).resolve().parents[1] / "fixtures" / "wind"
 
 # What each page is checked for, in one evaluation in the page. Text elements are blocks
 # that hold words; one that is wider inside than its box and has no scrolling box around
@@ -233,6 +234,13 @@ def _pages(site: Site) -> list[tuple[str, Callable[[Any], Any]]]:
         _submit(page, "#window-form button[type=submit]")
         page.wait_for_selector("#plot-timeline[data-rendered=true]", timeout=PLOT_TIMEOUT_MS)
 
+    def wind_read(page: Any) -> None:
+        page.goto(base + "/wind")
+        page.select_option("#wind-format", "f214")
+        page.fill("#wind-text", (WIND_FIXTURES / "f214_bristol.txt").read_text())
+        _submit(page, "#wind-form button.primary")
+        assert page.locator("#wind-to-form-button").count() == 1
+
     def season_job(page: Any) -> None:
         page.goto(f"{base}/season/{site.season_job}")
         page.wait_for_selector("#plot-season-heat[data-rendered=true]", timeout=PLOT_TIMEOUT_MS)
@@ -250,6 +258,7 @@ def _pages(site: Site) -> list[tuple[str, Callable[[Any], Any]]]:
         ("window-empty", go("/window")),
         ("window", window),
         ("wind", go("/wind")),
+        ("wind-read", wind_read),
         ("season-start", go("/season")),
         ("season-job", season_job),
         ("calibration", go("/calibration")),
