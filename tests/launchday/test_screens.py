@@ -43,6 +43,16 @@ SYSTEMS = ["us", "metric"]
 TOKEN = "screens-test-token-0123456789abcdef"
 PLOT_TIMEOUT_MS = 30_000
 SHOTS = os.environ.get("RSO_SCREENSHOTS")
+# The menu entry each page marks as the current one.
+MENU = {
+    "form": "Plan form",
+    "today": "Today",
+    "plans": "Saved plans",
+    "wind": "Wind data",
+    "window-empty": "Launch window",
+    "window": "Launch window",
+    "season-start": "Season",
+}
 WIND_FIXTURES = Path(__file__).resolve().parents[1] / "fixtures" / "wind"
 
 # What each page is checked for, in one evaluation in the page. Text elements are blocks
@@ -87,6 +97,7 @@ CHECKS = """() => {
     cut: cut,
     unlabelled: unlabelled,
     h1: document.querySelectorAll('h1').length,
+    menu: [...document.querySelectorAll('nav a[aria-current=page]')].map((a) => a.textContent),
   };
 }"""
 
@@ -306,6 +317,8 @@ def test_every_page_reads_at_this_size(
 
     def judge(name: str, found: dict[str, Any]) -> None:
         said = []
+        if name in MENU and found["menu"] != [MENU[name]]:
+            said.append(f"the menu marks {found['menu']}, not {MENU[name]!r}")
         if found["over"] > 0:
             said.append(f"{found['over']} px wider than the window")
         said += [f"text cut: {c}" for c in found["cut"]]
