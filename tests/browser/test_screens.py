@@ -30,7 +30,6 @@ from app.config import get_settings
 from app.examples import example_plan
 from app.formats.archive import write_jsonl
 from app.main import create_app
-from tests.browser.conftest import CHROMIUM, LAUNCH_ARGS
 from tests.launchday.tile_server import tile_server
 from tests.ops.conftest import live_server
 from tests.services.season_fixtures import seasonal_archive
@@ -178,17 +177,6 @@ def _season_body() -> dict[str, Any]:
         "archive": archive,
         "timezone": "Europe/London",
     }
-
-
-@pytest.fixture(scope="module")
-def browser() -> Iterator[Any]:
-    assert CHROMIUM.exists(), "Debian's chromium at /usr/bin/chromium (apt-get install chromium)"
-    from playwright.sync_api import sync_playwright
-
-    with sync_playwright() as pw:
-        chromium = pw.chromium.launch(executable_path=str(CHROMIUM), args=LAUNCH_ARGS)
-        yield chromium
-        chromium.close()
 
 
 def _submit(page: Any, selector: str) -> None:

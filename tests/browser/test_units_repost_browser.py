@@ -63,10 +63,13 @@ def test_the_results_footer_switch_changes_every_number(server: str, desktop: Re
     page.goto(f"{server}/")
     _submit(page, "button.primary")
     page.wait_for_selector("#plot-zones .main-svg", timeout=PLOT_TIMEOUT_MS)
+    # (the form was shown in metric this time, its example rounded to the metric inputs'
+    # steps, so this run's numbers are its own: compare the switch against them)
+    metric_again = _text(page)
     with page.expect_navigation():
         page.locator("#units-repost-button").click()
     page.wait_for_selector("#plot-zones .main-svg", timeout=PLOT_TIMEOUT_MS)
-    assert _same_quantities(metric_text, _text(page), "us") == count
+    assert _same_quantities(metric_again, _text(page), "us") == count
     page.context.clear_cookies()
 
 

@@ -45,7 +45,16 @@ def test_the_plan_page_records_a_landing_on_the_assessment_chosen(
     html = app_client.get(chosen).text
     form_html = html.split('id="landing-form"', 1)[0].rsplit("<form", 1)[1]
     assert f'action="/assessments/{first}/landing"' in form_html
-    assert re.search(r"On the assessment of\s+" + re.escape(created), html)
+    # The page shows the assessment's time as the pages do ("2026-12-16 04:12 UTC"),
+    # with the stored instant in the <time> element.
+    shown = created[:10] + " " + created[11:16] + " UTC"
+    assert re.search(
+        r"On the assessment of\s+<time datetime=\""
+        + re.escape(created)
+        + r"\">"
+        + re.escape(shown),
+        html,
+    ), shown
 
     # A failed form keeps the chosen assessment (not the latest) and names the field.
     bad = {"csrf_token": _csrf(app_client, chosen), "source": "observed", "north_m": "5"}
