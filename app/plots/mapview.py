@@ -174,7 +174,11 @@ def map_figure(
                 "type": "scattermap",
                 "lon": _round(lon, 6),
                 "lat": _round(lat, 6),
-                "mode": "text",
+                # With markers (invisible): plotly.js works the text's offset out from the
+                # marker's size, which a "text" trace has not (NaN: the map library refused
+                # the layer and the page fell back to the local plot).
+                "mode": "markers+text",
+                "marker": {"size": 10, "opacity": 0},
                 "text": [n.feature["name"] or kind_word(n.feature["kind"]) for n in nearest],
                 "textposition": "top right",
                 "textfont": {"size": 12, "color": "#222222"},

@@ -7,6 +7,7 @@ Screenshots go to test-artifacts/map-view-*.png."""
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 from typing import Any
 
@@ -14,7 +15,8 @@ import httpx
 import pytest
 
 from tests.browser.conftest import RecordedPage, open_page
-from tests.browser.test_tiles_browser import PLOT_TIMEOUT_MS, _app, _open_map, _resources
+from tests.browser.test_plots_browser import FEATURES
+from tests.browser.test_tiles_browser import PLOT_TIMEOUT_MS, _app, _resources
 
 pytestmark = pytest.mark.browser
 
@@ -50,9 +52,26 @@ PROJECTED = """() => {
 }"""
 
 
+def _open_map(context: Any, page: Any, base: str, features: bool) -> Any:
+    """From the plan form (the example at a site's coordinates, with the browser tests'
+    named features or none) to the map tab."""
+    page.goto(f"{base}/")
+    page.fill("#f-site_lat", "51.45")
+    page.fill("#f-site_lon", "-2.58")
+    if features:
+        page.fill("#f-features_geojson", json.dumps(FEATURES))
+    with page.expect_navigation():
+        page.locator("button.primary").first.click()
+    page.wait_for_selector("#plot-zones .main-svg", timeout=PLOT_TIMEOUT_MS)
+    with context.expect_page() as opened:
+        page.locator(".map-controls button").click()
+    return opened.value
+
+
+@pytest.mark.parametrize("features", [False, True], ids=["no-features", "features"])
 @pytest.mark.parametrize(("width", "height"), [(412, 915), (1366, 768)])
 def test_the_first_view_shows_every_zone_whole(
-    browser: Any, tmp_path: Path, width: int, height: int
+    browser: Any, tmp_path: Path, width: int, height: int, features: bool
 ) -> None:
     from tests.launchday.mbtiles_fixture import write_mbtiles
 
@@ -63,12 +82,17 @@ def test_the_first_view_shows_every_zone_whole(
         assert httpx.post(f"{base}/api/v1/tiles", files=files, timeout=30).status_code == 201
         context, recorded = open_page(browser, width, height)
         try:
-            map_page = _open_map(context, recorded.page, base)
+            map_page = _open_map(context, recorded.page, base, features)
             mapped = RecordedPage(map_page)
-            map_page.wait_for_selector("#map-plot[data-view=offline-map]", timeout=PLOT_TIMEOUT_MS)
+            # With features (their names a text trace) the map is drawn too: it once fell
+            # back to the local plot (the names' text offset was NaN).
+            map_page.wait_for_selector("#map-plot[data-view]", timeout=PLOT_TIMEOUT_MS)
+            assert map_page.locator("#map-plot").get_attribute("data-view") == "offline-map", (
+                mapped.console_errors
+            )
             map_page.wait_for_timeout(800)
             seen = map_page.evaluate(PROJECTED)
-            mapped.screenshot(f"map-view-{width}x{height}.png")
+            mapped.screenshot(f"map-view-{'features-' if features else ''}{width}x{height}.png")
             assert seen["vertices"] > 200 and "red" in seen["spans"], seen
             assert seen["outside"] == [], seen
             # fitted: the red zone (the largest) fills most of the map one way
