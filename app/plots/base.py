@@ -51,6 +51,16 @@ FEATURE_STYLE = {
 FONT = {"family": "system-ui, -apple-system, Segoe UI, Roboto, DejaVu Sans, Arial", "size": 14}
 CONFIG = {"displaylogo": False, "responsive": True, "modeBarButtonsToRemove": ["lasso2d"]}
 WAIVER_COLOUR = "#1f1f7a"
+# A legend under the plot area, in the figure's (container) coordinates: the zones plots'
+# and the map's (results.js and map.js make the bottom margin as tall as it).
+LEGEND_BELOW = {
+    "orientation": "h",
+    "x": 0,
+    "y": 0,
+    "yref": "container",
+    "yanchor": "bottom",
+    "font": {"size": 12},
+}
 
 
 class FeatureLocal(TypedDict):

@@ -10,6 +10,7 @@ import numpy as np
 from app.plots.base import (
     CONFIG,
     FOOTPRINT_COLOURS,
+    LEGEND_BELOW,
     WAIVER_COLOUR,
     ZONE_COLOURS,
     ZONE_FILLS,
@@ -199,14 +200,7 @@ def map_figure(
         margin={"l": 10, "r": 10, "t": 50, "b": 10},
         # Under the map (map.js sets the bottom margin to its height): over the map it hid
         # a third of a phone's view.
-        legend={
-            "orientation": "h",
-            "x": 0,
-            "y": 0,
-            "yref": "container",
-            "yanchor": "bottom",
-            "font": {"size": 12},
-        },
+        legend=dict(LEGEND_BELOW),
         # The map is drawn north up (no bearing is set), so the arrow points up.
         annotations=[north_arrow()],
         # The first view: map.js fits these bounds (west, south, east, north) to the map's

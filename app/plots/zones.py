@@ -17,6 +17,7 @@ from app.plots.base import (
     FEATURE_STYLE,
     FOOTPRINT_COLOURS,
     FOOTPRINT_WORDS,
+    LEGEND_BELOW,
     METRIC,
     WAIVER_COLOUR,
     ZONE_COLOURS,
@@ -367,14 +368,7 @@ def zones_layout(
             # widened on a narrow screen would stay widened when the window grows again.
             constrain="domain",
         ),
-        legend={
-            "orientation": "h",
-            "x": 0,
-            "y": 0,
-            "yref": "container",
-            "yanchor": "bottom",
-            "font": {"size": 12},
-        },
+        legend=dict(LEGEND_BELOW),
         margin={"l": 60, "r": 10, "t": 50, "b": 60 + 21 * rows},
         annotations=annotations,
         meta={"legend_below": True, "units": scale.system},
