@@ -10,6 +10,8 @@ from typing import Any
 
 import numpy as np
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 from app import plots
 from app.examples import example_plan
@@ -142,3 +144,23 @@ def test_a_label_with_no_room_is_left_out() -> None:
     first, second = place([(40.0, 12.0), (40.0, 12.0)], [size, size], view)
     assert first is not None and not first.leader and first.dx_px > 0
     assert second is None
+
+
+@settings(
+    max_examples=40, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture]
+)
+@given(
+    st.lists(
+        st.tuples(st.floats(-3000.0, 3000.0), st.floats(-3000.0, 3000.0)),
+        min_size=1,
+        max_size=12,
+    ),
+    st.sampled_from([280.0, 300.0, 420.0, 538.0, 1000.0]),
+)
+def test_no_overlap_on_any_site_at_any_size_in_the_range(
+    answer: AssessAnswer, where: list[tuple[float, float]], side: float
+) -> None:
+    houses = [_house(f"House number {k}", e, n) for k, (e, n) in enumerate(where)]
+    for fig in _figures(answer, houses, "us"):
+        assert label_overlaps(fig, side) == []
+        assert inside_plot(fig, side) == []
