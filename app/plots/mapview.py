@@ -10,6 +10,7 @@ import numpy as np
 from app.plots.base import (
     CONFIG,
     FOOTPRINT_COLOURS,
+    LEGEND_BELOW,
     WAIVER_COLOUR,
     ZONE_COLOURS,
     ZONE_FILLS,
@@ -174,7 +175,11 @@ def map_figure(
                 "type": "scattermap",
                 "lon": _round(lon, 6),
                 "lat": _round(lat, 6),
-                "mode": "text",
+                # With markers (invisible): plotly.js works the text's offset out from the
+                # marker's size, which a "text" trace has not (NaN: the map library refused
+                # the layer and the page fell back to the local plot).
+                "mode": "markers+text",
+                "marker": {"size": 10, "opacity": 0},
                 "text": [n.feature["name"] or kind_word(n.feature["kind"]) for n in nearest],
                 "textposition": "top right",
                 "textfont": {"size": 12, "color": "#222222"},
@@ -195,14 +200,7 @@ def map_figure(
         margin={"l": 10, "r": 10, "t": 50, "b": 10},
         # Under the map (map.js sets the bottom margin to its height): over the map it hid
         # a third of a phone's view.
-        legend={
-            "orientation": "h",
-            "x": 0,
-            "y": 0,
-            "yref": "container",
-            "yanchor": "bottom",
-            "font": {"size": 12},
-        },
+        legend=dict(LEGEND_BELOW),
         # The map is drawn north up (no bearing is set), so the arrow points up.
         annotations=[north_arrow()],
         # The first view: map.js fits these bounds (west, south, east, north) to the map's
