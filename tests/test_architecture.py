@@ -399,21 +399,6 @@ PRIVATE_IMPORTS_BEING_MENDED: frozenset[str] = frozenset(
                 "schema_keys._paths",
             )
         ),
-        # app/plots (the plotlabels lane) and its use by app/web/season_page (figunits)
-        "app.plots -> app.plots.base._layout",
-        "app.plots -> app.plots.profiles._break_wraps",
-        "app.plots.calibration -> app.plots.base._axis",
-        "app.plots.calibration -> app.plots.base._layout",
-        "app.plots.mapview -> app.plots.base._layout",
-        "app.plots.mapview -> app.plots.base._round",
-        "app.plots.mapview -> app.plots.zones._zones_by_name",
-        "app.plots.profiles -> app.plots.base._axis",
-        "app.plots.profiles -> app.plots.base._layout",
-        "app.plots.profiles -> app.plots.base._round",
-        "app.plots.zones -> app.plots.base._axis",
-        "app.plots.zones -> app.plots.base._layout",
-        "app.plots.zones -> app.plots.base._round",
-        "app.web.season_page -> app.plots._layout",
         # app/web pages of the screens and formunits lanes
         "app.web.landing_pages -> app.web.plan_pages._plan_page",
         "app.web.landing_pages -> app.web.plan_pages._text",

@@ -86,7 +86,7 @@ def test_close_up_frames_the_landing_area(answer: AssessAnswer) -> None:
 
 
 def test_heading_line_breaks_where_it_wraps_through_north() -> None:
-    wrapped = plots._break_wraps(np.array([350.0, 355.0, 2.0, 8.0]))
+    wrapped = plots.break_wraps(np.array([350.0, 355.0, 2.0, 8.0]))
     assert np.isnan(wrapped[2]) and not np.isnan(wrapped[[0, 1, 3]]).any()
 
 

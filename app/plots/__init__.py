@@ -16,14 +16,15 @@ from __future__ import annotations
 # The names the pages, the CLI and the tests use as ``plots.<name>``; everything else is
 # imported from its module (app.plots.base, .zones, .marks, ...).
 from app.plots.base import (
+    CONFIG,
     METRES,
     METRIC,
     FeatureLocal,
     Figure,
     Scale,
-    _layout,
     circle_xy,
     ellipse_xy,
+    figure_layout,
     scale_for,
 )
 from app.plots.calibration import landings_site_figure, misses_figure, reliability_figure
@@ -31,8 +32,8 @@ from app.plots.closeup import landing_close_up
 from app.plots.mapview import map_figure
 from app.plots.marks import site_marks
 from app.plots.profiles import (
-    _break_wraps,
     add_member_profiles,
+    break_wraps,
     descent_figures,
     range_figure,
     wind_figures,
@@ -40,18 +41,19 @@ from app.plots.profiles import (
 from app.plots.zones import feature_traces_local, zones_figure
 
 __all__ = [
+    "CONFIG",
     "METRES",
     "METRIC",
     "FeatureLocal",
     "Figure",
     "Scale",
-    "_break_wraps",
-    "_layout",
     "add_member_profiles",
+    "break_wraps",
     "circle_xy",
     "descent_figures",
     "ellipse_xy",
     "feature_traces_local",
+    "figure_layout",
     "landing_close_up",
     "landings_site_figure",
     "map_figure",

@@ -49,7 +49,29 @@ FEATURE_STYLE = {
     "inaccessible": {"colour": "#2b7a78", "symbol": "x", "name": "Inaccessible"},
 }
 FONT = {"family": "system-ui, -apple-system, Segoe UI, Roboto, DejaVu Sans, Arial", "size": 14}
-CONFIG = {"displaylogo": False, "responsive": True, "modeBarButtonsToRemove": ["lasso2d"]}
+# The toolbar an RSO uses: download png, zoom, pan, reset (and the map's zoom in/out, it has
+# no zoom box). Not "Share chart" (sendChartToCloud would upload the site to Plotly's
+# cloud; showSendToCloud is on by default in plotly.js 4), and none of the rest, so a page
+# of plots is not a long run of toolbar buttons (results.js also keeps them out of the
+# keyboard's tab order).
+TOOLBAR_REMOVED = (
+    "sendChartToCloud",
+    "select2d",
+    "lasso2d",
+    "zoomIn2d",
+    "zoomOut2d",
+    "autoScale2d",
+    "toggleSpikelines",
+    "hoverClosestCartesian",
+    "hoverCompareCartesian",
+    "toggleHover",
+)
+CONFIG: Json = {
+    "displaylogo": False,
+    "responsive": True,
+    "showSendToCloud": False,
+    "modeBarButtonsToRemove": list(TOOLBAR_REMOVED),
+}
 WAIVER_COLOUR = "#1f1f7a"
 # A legend under the plot area, in the figure's (container) coordinates: the zones plots'
 # and the map's (results.js and map.js make the bottom margin as tall as it).
@@ -73,7 +95,7 @@ class FeatureLocal(TypedDict):
     xy: FloatArray
 
 
-def _round(values: FloatArray, digits: int) -> list[float | None]:
+def json_rounded(values: FloatArray, digits: int) -> list[float | None]:
     """Rounded values as a JSON-ready list; NaN (a gap in a line) becomes None."""
     rounded = np.round(np.asarray(values, dtype=np.float64), digits)
     gaps = np.isnan(rounded)
@@ -86,7 +108,9 @@ def _round(values: FloatArray, digits: int) -> list[float | None]:
     return out
 
 
-def _layout(title: str, **extra: object) -> Json:
+def figure_layout(title: str, **extra: object) -> Json:
+    """Every figure's layout: the title at the left, the fonts, margins and a legend under
+    the plot; ``extra`` keys (axes, annotations, ...) are set over it."""
     layout: Json = {
         "title": {"text": title, "x": 0.01, "xanchor": "left", "font": {"size": 17}},
         "font": FONT,
@@ -100,7 +124,8 @@ def _layout(title: str, **extra: object) -> Json:
     return layout
 
 
-def _axis(title: str, **extra: object) -> Json:
+def figure_axis(title: str, **extra: object) -> Json:
+    """An axis with its title, a light grid and outside ticks; ``extra`` keys set over it."""
     axis: Json = {
         "title": {"text": title},
         "gridcolor": "#dddddd",

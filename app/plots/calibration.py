@@ -7,11 +7,9 @@ in ft or m, the site plot in mi or km.
 
 from __future__ import annotations
 
-from app.plots.base import Figure, Json, _axis, _layout, scale_for
+from app.plots.base import CONFIG, Figure, Json, figure_axis, figure_layout, scale_for
 from app.schemas.landings import CalibrationOut
 from app.web.unitsys import Units
-
-_CONFIG = {"displaylogo": False, "responsive": True}
 
 
 def reliability_figure(calibration: CalibrationOut) -> Figure:
@@ -42,12 +40,12 @@ def reliability_figure(calibration: CalibrationOut) -> Figure:
             },
         },
     ]
-    layout = _layout(
+    layout = figure_layout(
         "Reliability of the probability ellipses",
-        xaxis=_axis("expected share inside (ellipse level)", range=[0, 1.02]),
-        yaxis=_axis("observed share of landings inside", range=[0, 1.02]),
+        xaxis=figure_axis("expected share inside (ellipse level)", range=[0, 1.02]),
+        yaxis=figure_axis("observed share of landings inside", range=[0, 1.02]),
     )
-    return {"data": data, "layout": layout, "config": _CONFIG}
+    return {"data": data, "layout": layout, "config": CONFIG}
 
 
 def _marker(name: str, symbol: str) -> Json:
@@ -64,7 +62,9 @@ def _marker(name: str, symbol: str) -> Json:
 
 def _plane_layout(title: str, east: str, north: str) -> Json:
     """A layout with equal east and north axes."""
-    return _layout(title, xaxis=_axis(east), yaxis=_axis(north, scaleanchor="x", scaleratio=1))
+    return figure_layout(
+        title, xaxis=figure_axis(east), yaxis=figure_axis(north, scaleanchor="x", scaleratio=1)
+    )
 
 
 def misses_figure(calibration: CalibrationOut, units: Units | None = None) -> Figure:
@@ -94,7 +94,7 @@ def misses_figure(calibration: CalibrationOut, units: Units | None = None) -> Fi
     layout = _plane_layout(
         "Each flight's miss from its predicted mean landing", f"east ({word})", f"north ({word})"
     )
-    return {"data": data, "layout": layout, "config": _CONFIG}
+    return {"data": data, "layout": layout, "config": CONFIG}
 
 
 def landings_site_figure(calibration: CalibrationOut, units: Units | None = None) -> Figure:
@@ -144,4 +144,4 @@ def landings_site_figure(calibration: CalibrationOut, units: Units | None = None
     layout = _plane_layout(
         "The flights on the site plot", f"east of the pad ({word})", f"north of the pad ({word})"
     )
-    return {"data": data, "layout": layout, "config": _CONFIG}
+    return {"data": data, "layout": layout, "config": CONFIG}

@@ -18,14 +18,13 @@ from app.plots.base import (
     Figure,
     FloatArray,
     Json,
-    _layout,
-    _round,
     exterior,
+    figure_layout,
+    json_rounded,
     scale_for,
 )
 from app.plots.marks import LABELLED_FEATURES, kind_word, nearest_features, north_arrow
 from app.plots.zones import (
-    _zones_by_name,
     feature_traces_local,
     footprint_name,
     landing_points,
@@ -33,6 +32,7 @@ from app.plots.zones import (
     waiver_name,
     zone_label,
     zone_outlines,
+    zones_by_name,
 )
 from app.schemas.assess import AssessAnswer
 from app.web.unitsys import Units
@@ -58,7 +58,7 @@ def map_figure(
     """
     scale = scale_for(units)
     drift, zones = answer.drift, answer.zones
-    by_name = _zones_by_name(zones)
+    by_name = zones_by_name(zones)
     traces: list[Json] = []
     for name, (east, north) in zone_outlines(zones).items():
         lonlat = exterior(by_name[name].geometry)
@@ -66,8 +66,8 @@ def map_figure(
         traces.append(
             {
                 "type": "scattermap",
-                "lon": _round(lon, 6),
-                "lat": _round(lat, 6),
+                "lon": json_rounded(lon, 6),
+                "lat": json_rounded(lat, 6),
                 "mode": "lines",
                 "name": zone_label(name, by_name[name], scale),
                 "line": {"color": ZONE_COLOURS[name], "width": 3},
@@ -83,8 +83,8 @@ def map_figure(
         traces.append(
             {
                 "type": "scattermap",
-                "lon": _round(circle[0], 6),
-                "lat": _round(circle[1], 6),
+                "lon": json_rounded(circle[0], 6),
+                "lat": json_rounded(circle[1], 6),
                 "mode": "lines",
                 "name": waiver_name(sky),
                 "line": {"color": WAIVER_COLOUR, "width": 2},
@@ -102,8 +102,8 @@ def map_figure(
         traces.append(
             {
                 "type": "scattermap",
-                "lon": _round(np.asarray(ring[0], dtype=np.float64), 6),
-                "lat": _round(np.asarray(ring[1], dtype=np.float64), 6),
+                "lon": json_rounded(np.asarray(ring[0], dtype=np.float64), 6),
+                "lat": json_rounded(np.asarray(ring[1], dtype=np.float64), 6),
                 "mode": "lines",
                 "name": footprint_name(fp.mode, fp.probability),
                 "line": {"color": FOOTPRINT_COLOURS.get(fp.mode, "#555555"), "width": 2},
@@ -117,8 +117,8 @@ def map_figure(
         traces.append(
             {
                 "type": "scattermap",
-                "lon": _round(lon, 6),
-                "lat": _round(lat, 6),
+                "lon": json_rounded(lon, 6),
+                "lat": json_rounded(lat, 6),
                 "mode": "markers",
                 "name": f"Landing points ({len(points)})",
                 "marker": {"color": "#111111", "size": 5, "opacity": 0.5},
@@ -139,8 +139,8 @@ def map_figure(
         traces.append(
             {
                 "type": "scattermap",
-                "lon": _round(lon, 6),
-                "lat": _round(lat, 6),
+                "lon": json_rounded(lon, 6),
+                "lat": json_rounded(lat, 6),
                 "mode": "markers",
                 "name": name,
                 "marker": {"color": colour, "size": size},
@@ -154,8 +154,8 @@ def map_figure(
         traces.append(
             {
                 "type": "scattermap",
-                "lon": _round(lon, 6),
-                "lat": _round(lat, 6),
+                "lon": json_rounded(lon, 6),
+                "lat": json_rounded(lat, 6),
                 "mode": "markers" if trace["mode"] == "markers" else "lines",
                 "name": trace["name"],
                 "text": trace["text"],
@@ -173,8 +173,8 @@ def map_figure(
         traces.append(
             {
                 "type": "scattermap",
-                "lon": _round(lon, 6),
-                "lat": _round(lat, 6),
+                "lon": json_rounded(lon, 6),
+                "lat": json_rounded(lat, 6),
                 # With markers (invisible): plotly.js works the text's offset out from the
                 # marker's size, which a "text" trace has not (NaN: the map library refused
                 # the layer and the page fell back to the local plot).
@@ -190,7 +190,7 @@ def map_figure(
             }
         )
     fit = fit_bounds(traces)
-    layout = _layout(
+    layout = figure_layout(
         "Zones on the map",
         map={
             "style": "open-street-map",

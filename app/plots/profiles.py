@@ -11,9 +11,9 @@ from app.plots.base import (
     Figure,
     FloatArray,
     Json,
-    _axis,
-    _layout,
-    _round,
+    figure_axis,
+    figure_layout,
+    json_rounded,
     scale_for,
 )
 from app.plots.marks import WIND_COLOUR, arrow_note
@@ -23,7 +23,7 @@ from app.units import FT
 from app.web.unitsys import Units
 
 
-def _break_wraps(direction_deg: FloatArray) -> FloatArray:
+def break_wraps(direction_deg: FloatArray) -> FloatArray:
     """NaN where the heading wraps through north, so the line does not cross the plot."""
     jumps = np.abs(np.diff(direction_deg)) > 180.0
     out = direction_deg.astype(np.float64).copy()
@@ -59,26 +59,26 @@ def wind_figures(
         "data": [
             {
                 **common,
-                "x": _round(speed_ms / scale.wind_si, 2),
-                "y": _round(alt, 0),
+                "x": json_rounded(speed_ms / scale.wind_si, 2),
+                "y": json_rounded(alt, 0),
                 "mode": "lines",
                 "name": "model (interpolated)",
                 "line": {"color": "#1f5fbf", "width": 2.5},
             },
             {
                 **common,
-                "x": _round(level_speed_ms / scale.wind_si, 2),
-                "y": _round(levels_alt, 0),
+                "x": json_rounded(level_speed_ms / scale.wind_si, 2),
+                "y": json_rounded(levels_alt, 0),
                 "mode": "markers",
                 "name": "given levels",
                 "marker": {"color": "#000", "size": 8},
             },
             *([dict(ARROWS_TRACE)] if len(levels_alt) else []),
         ],
-        "layout": _layout(
+        "layout": figure_layout(
             "Wind speed by altitude",
-            xaxis=_axis(f"speed ({scale.wind})", rangemode="tozero"),
-            yaxis=_axis(f"altitude ({scale.height} AMSL)", range=y_range, automargin=True),
+            xaxis=figure_axis(f"speed ({scale.wind})", rangemode="tozero"),
+            yaxis=figure_axis(f"altitude ({scale.height} AMSL)", range=y_range, automargin=True),
             annotations=_level_arrows(levels_alt, level_direction_from_deg),
             margin={"l": 75, "r": 50, "t": 50, "b": 100},
         ),
@@ -88,25 +88,25 @@ def wind_figures(
         "data": [
             {
                 **common,
-                "x": _round(_break_wraps(direction_from_deg), 1),
-                "y": _round(alt, 0),
+                "x": json_rounded(break_wraps(direction_from_deg), 1),
+                "y": json_rounded(alt, 0),
                 "mode": "lines",
                 "name": "model (interpolated)",
                 "line": {"color": "#1f5fbf", "width": 2.5},
             },
             {
                 **common,
-                "x": _round(level_direction_from_deg, 1),
-                "y": _round(levels_alt, 0),
+                "x": json_rounded(level_direction_from_deg, 1),
+                "y": json_rounded(levels_alt, 0),
                 "mode": "markers",
                 "name": "given levels",
                 "marker": {"color": "#000", "size": 8},
             },
         ],
-        "layout": _layout(
+        "layout": figure_layout(
             "Wind heading (from) by altitude",
-            xaxis=_axis("from (deg true)", range=[0, 360], dtick=90),
-            yaxis=_axis(f"altitude ({scale.height} AMSL)", range=y_range, automargin=True),
+            xaxis=figure_axis("from (deg true)", range=[0, 360], dtick=90),
+            yaxis=figure_axis(f"altitude ({scale.height} AMSL)", range=y_range, automargin=True),
         ),
         "config": CONFIG,
     }
@@ -168,7 +168,7 @@ def add_member_profiles(
     def joined(rows: FloatArray, digits: int) -> list[float | None]:
         out: list[float | None] = []
         for row in rows:
-            out += [*_round(row, digits), None]
+            out += [*json_rounded(row, digits), None]
         return out
 
     heights = joined(np.tile(alt, (count, 1)), 0)
@@ -180,7 +180,7 @@ def add_member_profiles(
         "hovertemplate": f"%{{x:.0f}} at %{{y:.0f}} {scale.height}<extra>member</extra>",
         "connectgaps": False,
     }
-    breaks = np.vstack([_break_wraps(row) for row in direction_from_deg])
+    breaks = np.vstack([break_wraps(row) for row in direction_from_deg])
     member_speed = {**style, "x": joined(speed_ms / scale.wind_si, 2), "y": heights}
     member_heading = {**style, "x": joined(breaks, 1), "y": heights}
     speed_fig["data"].insert(0, member_speed)
@@ -206,16 +206,16 @@ def descent_figures(
                     "type": "scatter",
                     "mode": "lines",
                     "line": {"color": "#1f5fbf", "width": 2.5},
-                    "x": _round(x, 1),
-                    "y": _round(alt, 0),
+                    "x": json_rounded(x, 1),
+                    "y": json_rounded(alt, 0),
                     "name": "descent",
                     "hovertemplate": hover + "<extra></extra>",
                 }
             ],
-            "layout": _layout(
+            "layout": figure_layout(
                 title,
-                xaxis=_axis(x_title, rangemode="tozero"),
-                yaxis=_axis(f"altitude ({scale.height} AMSL)", automargin=True),
+                xaxis=figure_axis(x_title, rangemode="tozero"),
+                yaxis=figure_axis(f"altitude ({scale.height} AMSL)", automargin=True),
                 showlegend=False,
                 margin={"l": 75, "r": 20, "t": 50, "b": 60},
             ),
@@ -257,8 +257,8 @@ def range_figure(
         {
             "type": "scatter",
             "mode": "lines",
-            "x": _round(angles, 2),
-            "y": _round(ranges, 3),
+            "x": json_rounded(angles, 2),
+            "y": json_rounded(ranges, 3),
             "name": f"ballistic range ({ballistic.method})",
             "line": {"color": "#c81e1e", "width": 2.5},
             "hovertemplate": f"%{{x:.1f}} deg: %{{y:.2f}} {far}<extra></extra>",
@@ -313,10 +313,10 @@ def range_figure(
         )
     return {
         "data": traces,
-        "layout": _layout(
+        "layout": figure_layout(
             "Ballistic range by launch angle",
-            xaxis=_axis("launch angle from vertical (deg)"),
-            yaxis=_axis(f"range ({far})", rangemode="tozero", automargin=True),
+            xaxis=figure_axis("launch angle from vertical (deg)"),
+            yaxis=figure_axis(f"range ({far})", rangemode="tozero", automargin=True),
             shapes=shapes,
         ),
         "config": CONFIG,

@@ -26,12 +26,12 @@ from app.plots.base import (
     FloatArray,
     Json,
     Scale,
-    _axis,
-    _layout,
-    _round,
     circle_xy,
     ellipse_xy,
     exterior,
+    figure_axis,
+    figure_layout,
+    json_rounded,
     scale_for,
 )
 from app.plots.marks import hover_line, nearest_point, site_annotations
@@ -48,7 +48,7 @@ EXTENT_PAD = 0.04
 ZONE_TINTS = {"red": "#fae8e8", "amber": "#fcf0dc", "blue": "#e4ecf7", "green": "#d0e8d6"}
 
 
-def _zones_by_name(zones: ZonesOut | None) -> dict[str, ZoneOut]:
+def zones_by_name(zones: ZonesOut | None) -> dict[str, ZoneOut]:
     if zones is None:
         return {}
     found = {"red": zones.red, "amber": zones.amber, "blue": zones.blue, "green": zones.green}
@@ -78,7 +78,7 @@ def zone_outline(zone: ZoneOut) -> tuple[FloatArray, FloatArray] | None:
 def zone_outlines(zones: ZonesOut | None) -> dict[str, tuple[FloatArray, FloatArray]]:
     """Each zone's outline in local metres (red first)."""
     outlines: dict[str, tuple[FloatArray, FloatArray]] = {}
-    for name, zone in _zones_by_name(zones).items():
+    for name, zone in zones_by_name(zones).items():
         ring = zone_outline(zone)
         if ring is not None:
             outlines[name] = ring
@@ -111,8 +111,8 @@ def feature_traces_local(features: Sequence[FeatureLocal], scale: Scale = METRIC
         traces.append(
             {
                 "type": "scatter",
-                "x": _round(xy[:, 0] / scale.far_si, 4),
-                "y": _round(xy[:, 1] / scale.far_si, 4),
+                "x": json_rounded(xy[:, 0] / scale.far_si, 4),
+                "y": json_rounded(xy[:, 1] / scale.far_si, 4),
                 "text": text,
                 "name": style["name"],
                 "mode": "markers" if only_points else "lines",
@@ -155,8 +155,8 @@ def waiver_trace_local(sky: SkyOut | None, scale: Scale = METRIC) -> list[Json]:
     return [
         {
             "type": "scatter",
-            "x": _round(east / scale.far_si, 4),
-            "y": _round(north / scale.far_si, 4),
+            "x": json_rounded(east / scale.far_si, 4),
+            "y": json_rounded(north / scale.far_si, 4),
             "mode": "lines",
             "name": waiver_name(sky),
             "line": {"color": WAIVER_COLOUR, "width": 2, "dash": "dash"},
@@ -183,8 +183,8 @@ def _whole_flight_traces(
         traces.append(
             {
                 "type": "scatter",
-                "x": _round(ring[0] / scale.far_si, 4),
-                "y": _round(ring[1] / scale.far_si, 4),
+                "x": json_rounded(ring[0] / scale.far_si, 4),
+                "y": json_rounded(ring[1] / scale.far_si, 4),
                 "mode": "lines",
                 "name": footprint_name(fp.mode, fp.probability),
                 "line": {
@@ -203,8 +203,8 @@ def _whole_flight_traces(
         traces.append(
             {
                 "type": "scatter",
-                "x": _round(np.asarray(flight.track.east_m) / scale.far_si, 4),
-                "y": _round(np.asarray(flight.track.north_m) / scale.far_si, 4),
+                "x": json_rounded(np.asarray(flight.track.east_m) / scale.far_si, 4),
+                "y": json_rounded(np.asarray(flight.track.north_m) / scale.far_si, 4),
                 "mode": "lines",
                 "name": "Ascent track (nominal flight)",
                 "line": {"color": "#ff6f00", "width": 2.5},
@@ -229,8 +229,8 @@ def cloud_trace(
     hover says where each is and ``what`` it is."""
     return {
         "type": "scattergl" if len(points) > 5000 else "scatter",
-        "x": _round(points[:, 0] / scale.far_si, 3),
-        "y": _round(points[:, 1] / scale.far_si, 3),
+        "x": json_rounded(points[:, 0] / scale.far_si, 3),
+        "y": json_rounded(points[:, 1] / scale.far_si, 3),
         "mode": "markers",
         "name": f"{name} ({len(points)})",
         "marker": {"color": colour, "size": size},
@@ -355,10 +355,12 @@ def zones_layout(
     rows = math.ceil(entries / 2)
     x_range = [round(extent[0], 4), round(extent[1], 4)]
     y_range = [round(extent[2], 4), round(extent[3], 4)]
-    return _layout(
+    return figure_layout(
         title,
-        xaxis=_axis(f"east ({scale.far})", constrain="domain", automargin=True, range=x_range),
-        yaxis=_axis(
+        xaxis=figure_axis(
+            f"east ({scale.far})", constrain="domain", automargin=True, range=x_range
+        ),
+        yaxis=figure_axis(
             f"north ({scale.far})",
             scaleanchor="x",
             scaleratio=1,
@@ -387,7 +389,7 @@ def zones_figure(
     with the north arrow, the wind arrows aloft and the nearest features' names."""
     scale = scale_for(units)
     drift, zones = answer.drift, answer.zones
-    by_name = _zones_by_name(zones)
+    by_name = zones_by_name(zones)
     traces: list[Json] = []
     outlines = zone_outlines(zones)
     # Largest first, opaque tints: a smaller zone covers the larger one's tint inside it.
@@ -396,8 +398,8 @@ def zones_figure(
         traces.append(
             {
                 "type": "scatter",
-                "x": _round(east / scale.far_si, 4),
-                "y": _round(north / scale.far_si, 4),
+                "x": json_rounded(east / scale.far_si, 4),
+                "y": json_rounded(north / scale.far_si, 4),
                 "mode": "lines",
                 "name": zone_label(name, by_name[name], scale),
                 "line": {"color": ZONE_COLOURS[name], "width": 3 if name == "green" else 2.5},

@@ -78,13 +78,13 @@ def heatmap_figure(answer: dict[str, Any], local: bool = False) -> plots.Figure:
                 "hovertemplate": "%{y} %{x}:00: %{text}<extra></extra>",
             }
         ],
-        "layout": plots._layout(
+        "layout": plots.figure_layout(
             "Go share by month and hour" + zone,
             xaxis={"title": {"text": "hour of day" + zone}, "dtick": 1, "range": [-0.5, 23.5]},
             yaxis={"categoryorder": "array", "categoryarray": MONTHS, "autorange": "reversed"},
             showlegend=False,
         ),
-        "config": {"displaylogo": False, "responsive": True},
+        "config": plots.CONFIG,
     }
 
 
@@ -150,13 +150,13 @@ def landings_figure(
     )
     return {
         "data": data,
-        "layout": plots._layout(
+        "layout": plots.figure_layout(
             "Mean landing of each hour, by month, with the 95 % region",
             xaxis={"title": {"text": f"east ({scale.far})"}},
             yaxis={"title": {"text": f"north ({scale.far})"}, "scaleanchor": "x"},
             annotations=plots.site_marks(features, scale),
         ),
-        "config": {"displaylogo": False, "responsive": True},
+        "config": plots.CONFIG,
     }
 
 
