@@ -11,6 +11,18 @@
   var figures = JSON.parse(holder.textContent);
   var done = false;
 
+  // The toolbar stays for the mouse, out of the keyboard's tab order (as in results.js);
+  // plotly.js rebuilds it on some redraws, so after every one.
+  function untab() {
+    el.querySelectorAll(".modebar-btn").forEach(function (button) {
+      button.setAttribute("tabindex", "-1");
+    });
+  }
+  function keepUntabbed() {
+    untab();
+    if (el.on) el.on("plotly_afterplot", untab);
+  }
+
   // Web Mercator y of a latitude (0 at the top of the world, 1 at its bottom) and back.
   function mercY(lat) {
     var phi = Math.max(Math.min(lat, 85.0511), -85.0511) * Math.PI / 180;
@@ -49,13 +61,14 @@
     done = true;
     status.textContent = "Map tiles could not be loaded (" + reason + "): showing the local plot.";
     el.setAttribute("data-view", "local");
-    Plotly.newPlot(el, figures.local.data, figures.local.layout, figures.local.config);
+    Plotly.newPlot(el, figures.local.data, figures.local.layout, figures.local.config).then(keepUntabbed);
   }
 
   function drawMap() {
     if (done) return;
     done = true;
     Plotly.newPlot(el, figures.map.data, figures.map.layout, figures.map.config).then(fitView).then(function () {
+      keepUntabbed();
       status.textContent = "Map tiles loaded from tile.openstreetmap.org.";
       el.setAttribute("data-view", "map");
     }).catch(function () {
@@ -91,6 +104,7 @@
     figures.map.layout.map.style = style;
     done = true;
     Plotly.newPlot(el, figures.map.data, figures.map.layout, figures.map.config).then(fitView).then(function () {
+      keepUntabbed();
       status.textContent = "Offline tiles (" + t.name + ") served by this app.";
       el.setAttribute("data-view", "offline-map");
     }).catch(function () {

@@ -27,13 +27,27 @@
     return Plotly.relayout(el, { "margin.b": bottom, height: height, autosize: true });
   }
 
+  // The toolbar (download, zoom, pan, reset: app/plots/base.py CONFIG) stays for the mouse
+  // but out of the keyboard's tab order: a page of plots would otherwise put four stops
+  // per plot before the links under them. plotly.js rebuilds the toolbar on some redraws,
+  // so this runs after every one.
+  function untab(el) {
+    el.querySelectorAll(".modebar-btn").forEach(function (button) {
+      button.setAttribute("tabindex", "-1");
+    });
+  }
+
   document.querySelectorAll("[data-figure]").forEach(function (el) {
     var fig = figures[el.getAttribute("data-figure")];
     if (!fig) return;
     pending.push(Plotly.newPlot(el, fig.data, fig.layout, fig.config).then(function () {
       // Every redraw (a new width through config.responsive, a relayout) refits; a fit
       // that changes nothing returns null, so this settles.
-      el.on("plotly_afterplot", function () { setTimeout(function () { fitToLegend(el); }, 0); });
+      el.on("plotly_afterplot", function () {
+        untab(el);
+        setTimeout(function () { fitToLegend(el); }, 0);
+      });
+      untab(el);
       return fitToLegend(el);
     }).then(function () {
       el.setAttribute("data-rendered", "true");
