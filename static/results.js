@@ -14,17 +14,57 @@
   // the bottom margin as tall as the legend plus the x axis' ticks and title, and the
   // figure tall enough for a square plot area of its width (at most 70 % of the window's
   // height), so a long legend on a phone never squeezes or covers the plot.
+  //
+  // The wind column (the annotations app/plots/marks.py names wind-*, placed in px from the
+  // plot area's top left corner) moves under the x axis, above the legend: inside the plot
+  // area it crossed the red circle, which an equal-axes plot draws into its corners at
+  // every width. For print it goes back to the corner (the A4 plot has no room below).
+  var AXIS_PX = 66;  // the x axis' tick labels and title under the plot area
+  // Each figure's annotations as given (plotly.js changes the layout object it draws).
+  var corners = {};
+  Object.keys(figures).forEach(function (name) {
+    corners[name] = JSON.parse(JSON.stringify(figures[name].layout.annotations || []));
+  });
+  function windPlace(el, under) {
+    var full = el._fullLayout;
+    var given = corners[el.getAttribute("data-figure")] || [];
+    var update = {};
+    var changed = false;
+    var height = 0;
+    given.forEach(function (note, i) {
+      if (!note.name || note.name.indexOf("wind-") !== 0) return;
+      var shift = note.yshift || 0;
+      if (note.name !== "wind-arrow") height = Math.max(height, 10 - shift);
+      var y = under ? 0 : note.y;
+      var yshift = under ? shift - AXIS_PX : shift;
+      var now = (full.annotations || [])[i];
+      if (!now || Math.abs(now.y - y) > 1e-9 || Math.abs((now.yshift || 0) - yshift) > 0.5) {
+        update["annotations[" + i + "].y"] = y;
+        update["annotations[" + i + "].yshift"] = yshift;
+        changed = true;
+      }
+    });
+    return { height: under ? height : 0, update: changed ? update : null };
+  }
+
   function fitToLegend(el) {
     var full = el._fullLayout;
     if (printing || !full || !full.meta || !full.meta.legend_below || !full.legend) return null;
     var legend = full.showlegend === false ? 0 : Math.ceil(full.legend._height || 0);
-    var bottom = legend + 62;
+    var wind = windPlace(el, true);
+    var bottom = legend + 62 + (wind.height ? wind.height + 8 : 0);
     var side = el.clientWidth - full.margin.l - full.margin.r;
     side = Math.max(240, Math.min(side, Math.round(window.innerHeight * 0.7)));
     var height = side + full.margin.t + bottom;
-    if (Math.abs(full.margin.b - bottom) < 2 && Math.abs(full.height - height) < 2) return null;
+    if (!wind.update && Math.abs(full.margin.b - bottom) < 2 && Math.abs(full.height - height) < 2) {
+      return null;
+    }
     // autosize: the width stays the container's (a relayout without it pins the width).
-    return Plotly.relayout(el, { "margin.b": bottom, height: height, autosize: true });
+    var update = wind.update || {};
+    update["margin.b"] = bottom;
+    update.height = height;
+    update.autosize = true;
+    return Plotly.relayout(el, update);
   }
 
   // The toolbar (download, zoom, pan, reset: app/plots/base.py CONFIG) stays for the mouse
@@ -69,6 +109,8 @@
       var update = {
         width: printWidth, height: tall ? 345 : 280, "font.size": 10, "title.font.size": 12
       };
+      var corner = windPlace(el, false).update;
+      if (corner) Object.assign(update, corner);
       if (el.id === "plot-zones") {
         update.width = 675;
         update.height = 375;

@@ -9,7 +9,7 @@ from typing import Any
 
 import pytest
 
-from tests.browser.conftest import open_page
+from tests.browser.conftest import ARTIFACTS, open_page
 from tests.browser.test_pages_browser import blank_tile_png
 
 pytestmark = pytest.mark.browser
@@ -111,3 +111,66 @@ def test_the_tile_maps_toolbar_shares_nothing_and_stays_out_of_the_tab_order(
         assert not any(b["tabbable"] for b in toolbar["buttons"]), toolbar
     finally:
         context.close()
+
+
+WIND = """(id) => {
+  const el = document.getElementById(id);
+  const full = el._fullLayout;
+  const box = el.getBoundingClientRect();
+  const rect = (r) => ({top: r.top, bottom: r.bottom, left: r.left, right: r.right});
+  const wind = [];
+  full.annotations.forEach((note, i) => {
+    if (!(note.name || '').startsWith('wind-')) return;
+    const node = el.querySelector(`.annotation[data-index="${i}"]`);
+    if (node) wind.push(Object.assign({name: note.name}, rect(node.getBoundingClientRect())));
+  });
+  const xtitle = el.querySelector('.g-xtitle text');
+  const legend = el.querySelector('.legend');
+  return {
+    wind,
+    plotBottom: box.top + full._size.t + full._size.h,
+    xTitleBottom: xtitle ? xtitle.getBoundingClientRect().bottom : null,
+    xTicks: Array.from(el.querySelectorAll('.xtick text'))
+      .map(t => rect(t.getBoundingClientRect())),
+    legendTop: legend ? legend.getBoundingClientRect().top : null,
+    left: box.left, right: box.right,
+  };
+}"""
+
+
+@pytest.mark.parametrize(("width", "height"), [(412, 915), (1366, 768)])
+def test_the_wind_column_sits_under_the_zones_plot_clear_of_its_axis_and_legend(
+    server: str, browser: Any, width: int, height: int
+) -> None:
+    context, recorded = open_page(browser, width, height)
+    try:
+        page = recorded.page
+        page.goto(server + "/")
+        with page.expect_navigation():
+            page.locator("button.primary").first.click()
+        page.wait_for_selector("#plot-zones[data-rendered=true]", timeout=PLOT_TIMEOUT_MS)
+        page.wait_for_timeout(300)  # the refit after the first draw
+        g = page.evaluate(WIND, "plot-zones")
+        # the refit settles (each redraw refits: a move that grew the margin again would not)
+        tall = "() => document.getElementById('plot-zones')._fullLayout.height"
+        first = page.evaluate(tall)
+        page.wait_for_timeout(800)
+        assert page.evaluate(tall) == first
+        page.locator("#plot-zones").screenshot(
+            path=str(ARTIFACTS / f"plots-zones-wind-{width}x{height}.png")
+        )
+        labels = [w for w in g["wind"] if w["name"] == "wind-label"]
+        assert len(labels) >= 3, g["wind"]
+        for w in g["wind"]:
+            # under the plot area (so clear of the zones' circles), the axis' ticks and title
+            assert w["top"] >= g["plotBottom"] - 0.5, (w, g)
+            assert g["xTitleBottom"] is not None and w["top"] >= g["xTitleBottom"] - 1, (w, g)
+            for tick in g["xTicks"]:
+                apart = w["bottom"] <= tick["top"] or w["top"] >= tick["bottom"]
+                assert apart or w["right"] <= tick["left"] or w["left"] >= tick["right"]
+            # above the legend and inside the figure's width
+            assert g["legendTop"] is not None and w["bottom"] <= g["legendTop"] + 1, (w, g)
+            assert g["left"] - 0.5 <= w["left"] and w["right"] <= g["right"] + 0.5, (w, g)
+    finally:
+        context.close()
+    assert recorded.console_errors == []
