@@ -199,7 +199,7 @@ class Units:
             second = _Quantity.of(match, "b")
             mine = [q for q in (first, second) if q.system in (self.system, None)]
             if mine and first.system != second.system:
-                return mine[0].raw
+                return mine[0].grouped
         context = message[max(0, match.start() - 60) : match.start()].lower()
         out = self._convert(first, context)
         if match.group("b_num") is not None:
@@ -208,10 +208,13 @@ class Units:
 
     def _convert(self, q: _Quantity, context: str) -> str:
         if q.system in (self.system, None):
-            return q.raw
+            return q.grouped
         si = q.value * _TO_SI[q.unit]
         digits = q.digits
         kind = _KIND[q.unit]
+        if kind == "height" and _VISIBILITY.search(context):
+            # A visibility is a long distance: statute miles in US, as a METAR says it.
+            kind = "far"
         if kind == "speed" and q.unit == "m/s":
             # A speed in m/s is a wind at the pad, a wind aloft or a vertical speed: the
             # sentence says which.
@@ -246,6 +249,7 @@ _UNIT = (
     r"(?P<{p}_unit>statute miles|ft·lbf|ft/s|m/s|km/h|mph|km|kg|ft|mi|kt|lb|NM|SM|m|J)"
     r"(?![\w/²³^])"
 )
+_VISIBILITY = re.compile(r"visibility\b[^.;:()]{0,24}$")
 _ONE = r"(?<![\w.,/])" + _NUM + r"[ \u00a0]" + _UNIT
 _QUANTITY_PAIR = re.compile(
     _ONE.format(p="a") + r"(?: \((?:about )?" + _ONE.format(p="b") + r"\))?"
@@ -334,6 +338,14 @@ class _Quantity:
     @property
     def system(self) -> System | None:
         return _SYSTEM[self.unit]
+
+    @property
+    def grouped(self) -> str:
+        """The quantity as written, its number grouped by thousands as every number of the
+        pages is ("3658 m" is "3,658 m", as "12,000 ft" is), its decimals kept."""
+        places = len(self.raw.split(" ")[0].partition(".")[2])
+        sign = self.raw[0] if self.negative else ""
+        return f"{sign}{_n(self.value, places)} {self.unit}"
 
     @classmethod
     def of(cls, match: re.Match[str], p: str) -> _Quantity:

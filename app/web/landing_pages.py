@@ -17,12 +17,14 @@ from starlette.datastructures import UploadFile
 
 from app import plots
 from app.errors import FieldError, PlanError, validate
+from app.quantities import Units
 from app.schemas.landings import ErrorProfileIn, LandingIn
 from app.services import calibration as calibration_service
 from app.services import error_profiles
 from app.services import landings as landings_service
 from app.services import plans as service
 from app.store import Store
+from app.units import FT
 from app.web import unitsys
 from app.web.auth import check_page_write, render_form_page
 from app.web.deps import SettingsDep, StoreDep
@@ -31,7 +33,21 @@ from app.web.respond import respond
 
 router = APIRouter(tags=["pages"])
 
-PROFILE_FIELDS = ("name", "k_random", "k_variability", "correlation_length_m", "site", "from", "to")
+PROFILE_FIELDS = (
+    "name",
+    "k_random",
+    "k_variability",
+    "correlation_length",
+    "length_unit",
+    "site",
+    "from",
+    "to",
+)
+# The save-profile form's correlation length is typed in the page's unit (its hidden
+# length_unit says which: the page may have switched systems since the form was drawn);
+# the profile keeps metres. A post with correlation_length_m (a script) is in metres.
+LENGTH_UNITS = {"ft": FT, "m": 1.0}
+MAX_CORRELATION_LENGTH_M = 100_000.0  # ErrorProfileIn's bound
 
 
 def _number_or_text(text: str) -> float | str:
@@ -111,26 +127,30 @@ def _calibration_page(
         "query": query,
         "profiles": profiles,
         "errors": errors or [],
-        "form": form if form is not None else _prefilled(data, query),
+        "form": form if form is not None else _prefilled(data, query, units),
     }
     page = partial(render_form_page, request, "calibration.html", context, status)
     return respond(request, data, page, twin="/api/v1/calibration")
 
 
-def _prefilled(data: dict[str, Any], query: dict[str, str]) -> dict[str, str]:
+def _prefilled(data: dict[str, Any], query: dict[str, str], units: Units) -> dict[str, str]:
     """The save-profile form's values: the fitted factors, the defaults for the ones the
-    flights could not identify, and the page's filter."""
+    flights could not identify (the length in the page's unit), and the page's filter."""
     fit = data.get("fit") or {}
 
-    def value(key: str, default: float) -> str:
+    def value(key: str, default: float, scale: float = 1.0) -> str:
         found = fit.get(key)
-        return f"{found:.4g}" if isinstance(found, int | float) else f"{default:g}"
+        if isinstance(found, int | float):
+            return f"{found / scale:.4g}"
+        return f"{default / scale:.4g}"
 
+    unit = units.height_unit
     return {
         "name": "",
         "k_random": value("k_random", 1.0),
         "k_variability": value("k_variability", 1.0),
-        "correlation_length_m": value("correlation_length_m", 1_000.0),
+        "correlation_length": value("correlation_length_m", 1_000.0, LENGTH_UNITS[unit]),
+        "length_unit": unit,
         **{k: query.get(k, "") for k in ("site", "from", "to")},
     }
 
@@ -142,6 +162,38 @@ def calibration_page(request: Request, store: StoreDep) -> Response:
     return _calibration_page(request, store, dict(request.query_params))
 
 
+def _correlation_length_m(echo: dict[str, str], metres: str) -> float | None:
+    """The typed correlation length in metres: read in the form's unit (``length_unit``,
+    ft or m), or ``metres`` as given; a bad value names the field in the unit typed."""
+    text, unit = echo["correlation_length"], echo["length_unit"] or "m"
+    field = "correlation_length"
+    if not text:
+        if not metres:
+            return None
+        text, unit, field = metres, "m", "correlation_length_m"
+    if unit not in LENGTH_UNITS:
+        _fail("length_unit", f"{unit!r}: ft or m")
+    if not _is_number(text):
+        _fail(field, f"{text!r}: a length in {unit}")
+    length_m = float(text.replace(",", "")) * LENGTH_UNITS[unit]
+    if not 0 < length_m <= MAX_CORRELATION_LENGTH_M:
+        most = MAX_CORRELATION_LENGTH_M / LENGTH_UNITS[unit]
+        _fail(field, f"{text} {unit}: more than 0 and at most {most:,.0f} {unit}")
+    return length_m
+
+
+def _is_number(text: str) -> bool:
+    try:
+        value = float(text.replace(",", ""))
+    except ValueError:
+        return False
+    return value == value and abs(value) != float("inf")
+
+
+def _fail(field: str, message: str) -> None:
+    raise PlanError.single(field, message)
+
+
 @router.post("/calibration/profiles", response_class=HTMLResponse)
 async def save_profile_form(request: Request, store: StoreDep) -> Response:
     """The calibration page's form: save the flights' fit (the factors as shown, or as the
@@ -150,11 +202,16 @@ async def save_profile_form(request: Request, store: StoreDep) -> Response:
     check_page_write(request, form)
     echo = {k: _text(form, k) for k in PROFILE_FIELDS}
     query = {k: echo[k] for k in ("site", "from", "to") if echo[k]}
-    body: dict[str, Any] = {k: v for k, v in echo.items() if v}
-    for key in ("k_random", "k_variability", "correlation_length_m"):
+    body: dict[str, Any] = {
+        k: v for k, v in echo.items() if v and k not in ("correlation_length", "length_unit")
+    }
+    for key in ("k_random", "k_variability"):
         if key in body:
             body[key] = _number_or_text(body[key])
     try:
+        length_m = _correlation_length_m(echo, _text(form, "correlation_length_m"))
+        if length_m is not None:
+            body["correlation_length_m"] = length_m
         profile = validate(ErrorProfileIn, body)
         await run_in_threadpool(
             error_profiles.save_profile,

@@ -45,7 +45,7 @@ def test_the_plan_page_records_a_landing_on_the_assessment_chosen(
     html = app_client.get(chosen).text
     form_html = html.split('id="landing-form"', 1)[0].rsplit("<form", 1)[1]
     assert f'action="/assessments/{first}/landing"' in form_html
-    assert re.search(r"On the assessment of\s+" + re.escape(created), html)
+    assert re.search(r'On the assessment of\s+<time datetime="' + re.escape(created), html)
 
     # A failed form keeps the chosen assessment (not the latest) and names the field.
     bad = {"csrf_token": _csrf(app_client, chosen), "source": "observed", "north_m": "5"}
@@ -88,13 +88,17 @@ def test_the_calibration_page_saves_the_fit_as_a_profile(
     # The fitted k_random, and the defaults of the factors two flights cannot identify.
     assert f'name="k_random" value="{fit["k_random"]:.4g}"' in form_html
     assert 'name="k_variability" value="1"' in form_html
-    assert 'name="correlation_length_m" value="1000"' in form_html
+    # The length in the page's unit (US by default): 1,000 m is 3,281 ft.
+    assert 'name="correlation_length" value="3281"' in form_html
+    assert 'name="length_unit" value="ft"' in form_html
 
     token = _csrf(app_client, "/calibration")
-    bad = {"csrf_token": token, "name": "club", "k_random": "lots", "correlation_length_m": "0"}
+    bad = {"csrf_token": token, "name": "club", "k_random": "lots", "correlation_length": "0"}
+    bad["length_unit"] = "ft"
     r = app_client.post("/calibration/profiles", data=bad, follow_redirects=False)
     assert r.status_code == 422
-    assert "k_random" in r.text and "correlation_length_m" in r.text
+    assert 'data-field="correlation_length"' in r.text and "at most 328,084 ft" in r.text
+    assert 'aria-invalid="true"' in r.text.split('id="p-len"', 1)[1].split(">", 1)[0]
     assert 'value="lots"' in r.text  # the typed value is kept, never silently changed
     assert app_client.get("/api/v1/error-profiles").json() == []
 
