@@ -27,6 +27,7 @@ import math
 import re
 from collections.abc import Callable
 from dataclasses import dataclass
+from datetime import UTC, datetime
 from typing import Any, Literal
 
 from app.units import FT, INCH, KMH, KT, LB, MPH, NMI, STATUTE_MILE
@@ -355,6 +356,26 @@ class _Quantity:
         sign = match.group(f"{p}_sign")
         raw = f"{sign or ''}{match.group(f'{p}_num')}{dec} {unit}"
         return cls(raw, float(whole + dec), max(0, len(dec) - 1), unit, sign is not None)
+
+
+# -- times -------------------------------------------------------------------------------
+
+
+def utc_minutes(value: Any, missing: str = "") -> str:
+    """A stored time as the pages and the data pack write it: ``2026-12-16 02:58 UTC``
+    (to the minute, in UTC); ``missing`` for none, a text that is not a time as it is."""
+    if value is None or value == "":
+        return missing
+    if isinstance(value, datetime):
+        moment = value
+    else:
+        try:
+            moment = datetime.fromisoformat(str(value).strip().replace("Z", "+00:00"))
+        except ValueError:
+            return str(value)
+    if moment.tzinfo is not None:
+        moment = moment.astimezone(UTC)
+    return f"{moment:%Y-%m-%d %H:%M} UTC"
 
 
 # -- rule ids in words -------------------------------------------------------------------

@@ -27,7 +27,7 @@ from matplotlib.backends.backend_pdf import PdfPages
 from matplotlib.figure import Figure
 from matplotlib.patches import FancyBboxPatch
 
-from app.quantities import MILE, Units
+from app.quantities import MILE, Units, utc_minutes
 from app.services.datapack import (
     US,
     Feature,
@@ -236,7 +236,7 @@ def page_one(
     fig.text(
         0.05,
         0.952,
-        f"Assessment {row.id} of {row.created_at} · seed {row.seed} · "
+        f"Assessment {row.id} of {utc_minutes(row.created_at)} · seed {row.seed} · "
         f"wind: {row.wind_source or 'source not given'}",
         fontsize=6.5,
         va="top",
@@ -287,7 +287,8 @@ def page_one(
     _table(wind_ax, head, body[:22], "The day's wind", size=6)
 
     numbers_ax = fig.add_axes((0.05, 0.15, 0.46, 0.18))
-    rows = [[k, v] for k, v in key_numbers(row, u)]
+    # The launch time as the pages write it (the stored ISO text is for the JSON twin).
+    rows = [[k, utc_minutes(v) if k == "Launch time" else v] for k, v in key_numbers(row, u)]
     _table(numbers_ax, ["", ""], rows, "Key numbers", size=6.5)
 
     zones = answer.get("zones") or {}

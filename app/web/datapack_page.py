@@ -16,6 +16,7 @@ from fastapi import APIRouter, Request
 from fastapi.responses import HTMLResponse, Response
 
 from app.errors import NotFound
+from app.quantities import utc_minutes
 from app.services import datapack as datapack_service
 from app.services import landings as landings_service
 from app.services import plans as service
@@ -65,8 +66,9 @@ _SI_UNIT = {"height": "m", "distance": "m", "mass": "kg", "deg": "deg", "count":
 @dataclass(frozen=True)
 class Figure:
     """One number (or word) of the data pack: ``value`` as stored (SI for a number),
-    ``kind`` says how it is written (``text``, ``height``, ``distance``, ``mass``, ``deg``,
-    ``count``) and ``suffix`` what follows it ("AGL", "true")."""
+    ``kind`` says how it is written (``text``, ``time``: a stored time or a (from, to) pair
+    of them, ``height``, ``distance``, ``mass``, ``deg``, ``count``) and ``suffix`` what
+    follows it ("AGL", "true")."""
 
     label: str
     value: Any
@@ -78,6 +80,8 @@ class Figure:
         """The page's words in ``u`` (None for an absent value)."""
         if self.kind == "text":
             return str(self.value) if self.value else None
+        if self.kind == "time":
+            return _times(self.value, utc_minutes)
         if not _is_number(self.value):
             return None
         if self.kind in ("deg", "count"):
@@ -90,6 +94,9 @@ class Figure:
         """The JSON twin's entry: SI with its unit named (docs/api.md), None when absent."""
         if self.kind == "text":
             return {"label": self.label, "value": str(self.value)} if self.value else None
+        if self.kind == "time":  # the stored ISO text
+            value = _times(self.value, str)
+            return {"label": self.label, "value": value} if value else None
         if not _is_number(self.value):
             return None
         unit = _SI_UNIT[self.kind]
@@ -116,9 +123,9 @@ def figure_list(row: AssessmentRow) -> list[Figure]:
         Figure("Apogee", flight.get("apogee_m_agl"), "height", "AGL"),
         Figure("Main deploys at", flight.get("main_deploy_m_agl"), "height", "AGL"),
         Figure("Launch angle", flight.get("launch_angle_deg"), "deg", digits=1),
-        Figure("Launch time", row.launch_time),
+        Figure("Launch time", row.launch_time, "time"),
         Figure("Wind source", row.wind_source),
-        Figure("Wind valid", _validity(row)),
+        Figure("Wind valid", _validity(row), "time"),
         Figure("Monte Carlo samples", drift.get("samples"), "count"),
         Figure("Seed", str(row.seed)),
         Figure("Model version", row.model_version),
@@ -158,10 +165,19 @@ def _member_figures(drift: dict[str, Any]) -> list[Figure]:
     ]
 
 
-def _validity(row: AssessmentRow) -> str | None:
+def _times(value: Any, say: Callable[[Any], str]) -> str | None:
+    """A time, or a (from, to) pair of them, in words by ``say`` ("?" stays "?")."""
+    if not value:
+        return None
+    if isinstance(value, tuple):
+        return " to ".join(v if v == "?" else say(v) for v in value)
+    return say(value)
+
+
+def _validity(row: AssessmentRow) -> tuple[str, str] | None:
     if row.valid_from is None and row.valid_to is None:
         return None
-    return f"{row.valid_from or '?'} to {row.valid_to or '?'}"
+    return (row.valid_from or "?", row.valid_to or "?")
 
 
 def _zones_table(answer: dict[str, Any], u: Units) -> list[dict[str, str]]:
