@@ -80,7 +80,14 @@ def heatmap_figure(answer: dict[str, Any], local: bool = False) -> plots.Figure:
         ],
         "layout": plots._layout(
             "Go share by month and hour" + zone,
-            xaxis={"title": {"text": "hour of day" + zone}, "dtick": 1, "range": [-0.5, 23.5]},
+            # Every third hour labelled: 24 labels overlap on a phone (the hover names
+            # each square's hour).
+            xaxis={
+                "title": {"text": "hour of day" + zone},
+                "tick0": 0,
+                "dtick": 3,
+                "range": [-0.5, 23.5],
+            },
             yaxis={"categoryorder": "array", "categoryarray": MONTHS, "autorange": "reversed"},
             showlegend=False,
         ),
