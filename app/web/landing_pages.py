@@ -66,7 +66,7 @@ async def landing_form(
     form = await request.form()
     check_page_write(request, form)
     row = await run_in_threadpool(service.require_assessment, store, assessment_id)
-    keys = ("lat", "lon", "east_m", "north_m", "source", "supersedes", "landing_note")
+    keys = ("lat", "lon", "east", "north", "length_unit", "source", "supersedes", "landing_note")
     echo = {k: _text(form, k) for k in keys} | {"landing_on": assessment_id}
     upload = form.get("file")
     try:
@@ -85,16 +85,22 @@ async def landing_form(
                 echo["supersedes"] or None,
             )
         else:
-            body: dict[str, Any] = {
-                k: _number_or_text(echo[k]) for k in ("lat", "lon", "east_m", "north_m") if echo[k]
-            }
+            body: dict[str, Any] = {k: _number_or_text(echo[k]) for k in ("lat", "lon") if echo[k]}
+            for name in ("east", "north"):
+                # typed in the form's unit (ft on a US page), or a script's metres
+                metres = typed_length_m(
+                    name, echo[name], echo["length_unit"], _text(form, f"{name}_m"), signed=True
+                )
+                if metres is not None:
+                    body[f"{name}_m"] = metres
             body |= {"source": echo["source"] or "observed", "note": echo["landing_note"]}
             if echo["supersedes"]:
                 body["supersedes"] = echo["supersedes"]
             landing = validate(LandingIn, body)
             await run_in_threadpool(landings_service.record_landing, store, assessment_id, landing)
     except PlanError as exc:
-        return _plan_page(request, store, row.plan_id, exc.errors, 422, echo)
+        errors = [_in_form_words(e) for e in exc.errors]
+        return _plan_page(request, store, row.plan_id, errors, 422, echo)
     return RedirectResponse(f"/plans/{row.plan_id}#landings", 303)
 
 
@@ -163,23 +169,41 @@ def calibration_page(request: Request, store: StoreDep) -> Response:
 
 
 def _correlation_length_m(echo: dict[str, str], metres: str) -> float | None:
-    """The typed correlation length in metres: read in the form's unit (``length_unit``,
-    ft or m), or ``metres`` as given; a bad value names the field in the unit typed."""
-    text, unit = echo["correlation_length"], echo["length_unit"] or "m"
-    field = "correlation_length"
+    """The save-profile form's correlation length in metres (see :func:`typed_length_m`)."""
+    return typed_length_m(
+        "correlation_length", echo["correlation_length"], echo["length_unit"], metres
+    )
+
+
+def typed_length_m(
+    field: str, text: str, unit: str, metres: str = "", *, signed: bool = False
+) -> float | None:
+    """A length typed on a page, in metres: ``text`` in the form's ``unit`` (ft or m, its
+    hidden length_unit), else ``metres`` as a script posts it (field ``<field>_m``); None
+    when neither is given. A bad value names the field in the unit it was typed in;
+    ``signed`` takes any finite length (east/north of the pad), else more than 0 and at
+    most :data:`MAX_CORRELATION_LENGTH_M`."""
+    unit = unit or "m"
     if not text:
         if not metres:
             return None
-        text, unit, field = metres, "m", "correlation_length_m"
+        text, unit, field = metres, "m", f"{field}_m"
     if unit not in LENGTH_UNITS:
         _fail("length_unit", f"{unit!r}: ft or m")
     if not _is_number(text):
         _fail(field, f"{text!r}: a length in {unit}")
     length_m = float(text.replace(",", "")) * LENGTH_UNITS[unit]
-    if not 0 < length_m <= MAX_CORRELATION_LENGTH_M:
+    if not signed and not 0 < length_m <= MAX_CORRELATION_LENGTH_M:
         most = MAX_CORRELATION_LENGTH_M / LENGTH_UNITS[unit]
         _fail(field, f"{text} {unit}: more than 0 and at most {most:,.0f} {unit}")
     return length_m
+
+
+def _in_form_words(error: FieldError) -> FieldError:
+    """The landing's east_m/north_m named as the form's fields (east, north)."""
+    if error.field in ("east_m", "north_m"):
+        return FieldError(error.field[:-2], error.message)
+    return error
 
 
 def _is_number(text: str) -> bool:

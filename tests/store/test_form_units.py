@@ -73,3 +73,47 @@ def test_a_bad_correlation_length_is_named_in_the_unit_typed(
         assert f'value="{typed}"' in r.text  # kept as typed
         assert f'<span class="unit">({unit})</span>' in r.text
     assert app_client.get("/api/v1/error-profiles").json() == []
+
+
+def test_the_landing_form_reads_east_and_north_in_the_page_unit(
+    app_client: TestClient, small_plan: dict[str, Any]
+) -> None:
+    plan_id, first, latest = _two_assessments(app_client, small_plan)
+    page = f"/plans/{plan_id}"
+    form_html = app_client.get(page).text.split('id="landing-form"', 1)[1].split("</form>")[0]
+    assert 'name="length_unit" value="ft"' in form_html  # a US page by default
+    assert 'East <span class="unit">(ft)</span>' in form_html
+
+    # 100 ft east, 50 ft south on the US page is the same landing as the metre post.
+    typed = {"east": "100", "north": "-50", "length_unit": "ft", "source": "observed"}
+    r = app_client.post(
+        f"/assessments/{first}/landing",
+        data={"csrf_token": _csrf(app_client, page), **typed},
+        follow_redirects=False,
+    )
+    assert r.status_code == 303, r.text[-2000:]
+    metres = {"east_m": f"{100 * FT}", "north_m": f"{-50 * FT}", "source": "observed"}
+    r = app_client.post(
+        f"/assessments/{latest}/landing",
+        data={"csrf_token": _csrf(app_client, page), **metres},
+        follow_redirects=False,
+    )
+    assert r.status_code == 303, r.text[-2000:]
+    landings = {
+        x["assessment_id"]: x for x in app_client.get(f"/api/v1/plans/{plan_id}/landings").json()
+    }
+    assert landings[first]["east_m"] == pytest.approx(30.48)
+    assert landings[first]["north_m"] == pytest.approx(-15.24)
+    assert landings[first]["east_m"] == pytest.approx(landings[latest]["east_m"])
+    assert landings[first]["north_m"] == pytest.approx(landings[latest]["north_m"])
+
+    # A bad value is named as the form's field, in the unit typed, the field marked.
+    bad = {"east": "far", "north": "3", "length_unit": "ft", "source": "observed"}
+    bad["supersedes"] = landings[first]["id"]
+    r = app_client.post(
+        f"/assessments/{first}/landing", data={"csrf_token": _csrf(app_client, page), **bad}
+    )
+    assert r.status_code == 422
+    assert 'data-field="east"' in r.text and "a length in ft" in r.text.replace("&#39;", "'")
+    east_input = r.text.split('id="l-east"', 1)[1].split(">", 1)[0]
+    assert 'aria-invalid="true"' in east_input and 'value="far"' in east_input
