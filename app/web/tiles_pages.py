@@ -23,6 +23,7 @@ from app.schemas.tiles import MAX_ZOOM, TilesPrepareRequest
 from app.services import tiles as tiles_service
 from app.services.tiles_area import DEFAULT_MARGIN_M, Target, target_for
 from app.store import Store
+from app.units import FT
 from app.web.api.season import job_out
 from app.web.auth import ApiWrite, check_page_write, render_form_page
 from app.web.deps import SettingsDep, StoreDep
@@ -85,14 +86,30 @@ def _int_field(form: Any, name: str) -> int | None:
     return int(text)
 
 
+# The page's margin is typed in its unit (``margin`` with the hidden ``length_unit``: ft on
+# a US page); ``margin_m`` (a link's query, a script) is metres.
+LENGTH_UNITS = {"ft": FT, "m": 1.0}
+MAX_MARGIN_M = 100_000.0  # tiles_area's bound
+
+
 def _margin(form: Any) -> float:
-    text = str(form.get("margin_m") or "").strip().replace(",", "")
-    if not text:
+    typed = str(form.get("margin") or "").strip()
+    field, unit = "margin", str(form.get("length_unit") or "m")
+    if not typed:
+        typed, field, unit = str(form.get("margin_m") or "").strip(), "margin_m", "m"
+    if not typed:
         return DEFAULT_MARGIN_M
+    if unit not in LENGTH_UNITS:
+        raise PlanError.single("length_unit", f"{unit!r}: ft or m")
     try:
-        return float(text)
+        value = float(typed.replace(",", ""))
     except ValueError:
-        raise PlanError.single("margin_m", f"{text!r}: a distance in metres") from None
+        raise PlanError.single(field, f"{typed!r}: a distance in {unit}") from None
+    margin_m = value * LENGTH_UNITS[unit]
+    if not 0.0 <= margin_m <= MAX_MARGIN_M:
+        most = MAX_MARGIN_M / LENGTH_UNITS[unit]
+        raise PlanError.single(field, f"{typed} {unit}: between 0 and {most:,.0f} {unit}")
+    return margin_m
 
 
 def _bounds(text: str | None) -> list[float] | None:
@@ -137,7 +154,11 @@ def _page(
     origin = {k: str(values.get(k) or "") for k in ("assessment", "plan", "bounds")}
     context = {
         "origin": origin,
-        "form": {k: str(values.get(k) or "") for k in ("minzoom", "maxzoom", "margin_m")},
+        "form": {
+            k: str(values.get(k) or "")
+            for k in ("minzoom", "maxzoom", "margin", "margin_m", "length_unit")
+        },
+        "default_margin_m": DEFAULT_MARGIN_M,
         "target": target,
         "seconds": None if target is None else target.tile_set.count / settings.tile_rate,
         "source": _source(settings),
