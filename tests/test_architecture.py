@@ -304,101 +304,6 @@ def test_the_season_and_forecast_modules_are_split_by_job() -> None:
 # so the list cannot go stale.
 PRIVATE_IMPORTS_BEING_MENDED: frozenset[str] = frozenset(
     {
-        # app/formats/ork and app/services/ork (the dupcore lane)
-        *(
-            f"app.formats.ork -> app.formats.ork.{name}"
-            for name in (
-                "masses._weigh",
-                "model._PODS",
-                "parts._configurations",
-                "parts._fin_sets",
-                "parts._motors",
-                "parts._recovery",
-                "simulations._simulations",
-                "simulations._version",
-                "tree._layout_stage",
-                "tree._walk",
-                "values._children",
-                "values._name",
-                "values._num",
-                "values._text",
-            )
-        ),
-        *(
-            f"app.formats.ork.masses -> app.formats.ork.{name}"
-            for name in (
-                "model._FINS",
-                "model._NOT_WEIGHED",
-                "model._PODS",
-                "shapes._fin_planform",
-                "shapes._polygon",
-                "shapes._shell",
-                "tree._Placed",
-                "values._bool",
-                "values._density",
-                "values._name",
-                "values._num",
-                "values._text",
-            )
-        ),
-        *(
-            f"app.formats.ork.parts -> app.formats.ork.{name}"
-            for name in (
-                "masses._cluster_count",
-                "model._FINS",
-                "model._RECOVERY",
-                "shapes._fin_planform",
-                "shapes._polygon",
-                "tree._Placed",
-                "tree._walk",
-                "values._density",
-                "values._float",
-                "values._name",
-                "values._num",
-                "values._text",
-            )
-        ),
-        *(
-            f"app.formats.ork.shapes -> app.formats.ork.values.{name}"
-            for name in ("_float", "_name", "_num")
-        ),
-        *(
-            f"app.formats.ork.simulations -> app.formats.ork.values.{name}"
-            for name in ("_bool", "_float", "_num", "_text")
-        ),
-        *(
-            f"app.formats.ork.tree -> app.formats.ork.{name}"
-            for name in (
-                "model._BODY",
-                "model._FINS",
-                "model._INTERNAL",
-                "model._NOT_WEIGHED",
-                "model._PODS",
-                "model._RECOVERY",
-                "shapes._fin_planform",
-                "values._axial",
-                "values._children",
-                "values._name",
-                "values._num",
-            )
-        ),
-        *(
-            f"app.services.ork -> app.services.ork.{name}"
-            for name in (
-                "configurations._configurations",
-                "configurations._container",
-                "configurations._select",
-                "configurations._simulation",
-                "flightdata._burnout",
-                "flightdata._stored",
-                "flightdata._wind",
-                "recovery._device",
-                "recovery._recovery",
-                "schema_keys._finite_or_error",
-                "schema_keys._keep_what_the_plan_takes",
-                "schema_keys._paths",
-            )
-        ),
         # app/plots (the plotlabels lane) and its use by app/web/season_page (figunits)
         "app.plots -> app.plots.base._layout",
         "app.plots -> app.plots.profiles._break_wraps",
@@ -414,12 +319,6 @@ PRIVATE_IMPORTS_BEING_MENDED: frozenset[str] = frozenset(
         "app.plots.zones -> app.plots.base._layout",
         "app.plots.zones -> app.plots.base._round",
         "app.web.season_page -> app.plots._layout",
-        # app/web pages of the screens and formunits lanes
-        "app.web.landing_pages -> app.web.plan_pages._plan_page",
-        "app.web.landing_pages -> app.web.plan_pages._text",
-        "app.web.launchday -> app.web.wind_pages._page",
-        "app.web.wind_form -> app.web.pages._error_page",
-        "app.web.wind_form -> app.web.pages._form_page",
     }
 )
 

@@ -26,7 +26,7 @@ from app.store import Store
 from app.web import unitsys
 from app.web.auth import check_page_write, render_form_page
 from app.web.deps import SettingsDep, StoreDep
-from app.web.plan_pages import _plan_page, _text
+from app.web.plan_pages import form_text, render_plan_page
 from app.web.respond import respond
 
 router = APIRouter(tags=["pages"])
@@ -51,7 +51,7 @@ async def landing_form(
     check_page_write(request, form)
     row = await run_in_threadpool(service.require_assessment, store, assessment_id)
     keys = ("lat", "lon", "east_m", "north_m", "source", "supersedes", "landing_note")
-    echo = {k: _text(form, k) for k in keys} | {"landing_on": assessment_id}
+    echo = {k: form_text(form, k) for k in keys} | {"landing_on": assessment_id}
     upload = form.get("file")
     try:
         if isinstance(upload, UploadFile) and upload.filename:
@@ -78,7 +78,7 @@ async def landing_form(
             landing = validate(LandingIn, body)
             await run_in_threadpool(landings_service.record_landing, store, assessment_id, landing)
     except PlanError as exc:
-        return _plan_page(request, store, row.plan_id, exc.errors, 422, echo)
+        return render_plan_page(request, store, row.plan_id, exc.errors, 422, echo)
     return RedirectResponse(f"/plans/{row.plan_id}#landings", 303)
 
 
@@ -148,7 +148,7 @@ async def save_profile_form(request: Request, store: StoreDep) -> Response:
     RSO typed them) as a named error profile, then show it in the list."""
     form = await request.form()
     check_page_write(request, form)
-    echo = {k: _text(form, k) for k in PROFILE_FIELDS}
+    echo = {k: form_text(form, k) for k in PROFILE_FIELDS}
     query = {k: echo[k] for k in ("site", "from", "to") if echo[k]}
     body: dict[str, Any] = {k: v for k, v in echo.items() if v}
     for key in ("k_random", "k_variability", "correlation_length_m"):

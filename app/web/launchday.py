@@ -201,7 +201,7 @@ def tile(z: int, x: int, y: int, ext: str, settings: SettingsDep) -> Response:
 async def window_from_results(request: Request) -> Response:
     """The launch-window page with the results page's plan already in its plan box (one
     click from the results; nothing runs until the RSO picks the hours and submits)."""
-    from app.web.wind_pages import _page as wind_page
+    from app.web.wind_pages import render_wind_page as wind_page
 
     form = await request.form()
     check_page_write(request, form, login=False)

@@ -57,7 +57,7 @@ MAP_PAGE_CSP = "; ".join(
 )
 
 
-def _form_page(
+def render_plan_form(
     request: Request,
     state: forms.FormState,
     status_code: int = 200,
@@ -126,7 +126,7 @@ async def form_page(request: Request) -> Response:
         words, meaning = STATUS_WORDS[decision["status"]]
         example = {"decision": decision, "words": words, "meaning": meaning}
         state = forms.form_from_plan(twin["plan"], unitsys.for_request(request).system)
-        return _form_page(request, state, example=example)
+        return render_plan_form(request, state, example=example)
 
     return respond(request, twin, page, twin="/index.json")
 
@@ -199,7 +199,7 @@ def plan_from_json_text(text: str) -> Plan:
     return validate(Plan, jsonsafe.loads(text, "plan_json"))
 
 
-def _error_page(
+def render_error_page(
     request: Request, status_code: int, title: str, message: str | list[FieldError]
 ) -> HTMLResponse:
     errors = message if isinstance(message, list) else []
@@ -229,7 +229,7 @@ async def _assess(request: Request, settings: SettingsDep, runner: RunnerDep) ->
     except _Invalid as exc:
         state = exc.state
         return respond(
-            request, error_body(exc.errors), lambda: _form_page(request, state, 422), 422
+            request, error_body(exc.errors), lambda: render_plan_form(request, state, 422), 422
         )
     except PlanError as exc:
         errors = exc.errors
@@ -237,19 +237,21 @@ async def _assess(request: Request, settings: SettingsDep, runner: RunnerDep) ->
             return respond(
                 request,
                 error_body(errors),
-                lambda: _error_page(request, 422, "No plan to assess", errors),
+                lambda: render_error_page(request, 422, "No plan to assess", errors),
                 422,
             )
         marked = forms.state_for_plan_error(values, exc)
-        return respond(request, error_body(errors), lambda: _form_page(request, marked, 422), 422)
+        return respond(
+            request, error_body(errors), lambda: render_plan_form(request, marked, 422), 422
+        )
     except Busy:
         if wants_json(request):
             raise
-        return _error_page(request, 503, "Busy", "The server is busy; try again in a moment.")
+        return render_error_page(request, 503, "Busy", "The server is busy; try again in a moment.")
     except TimedOut as exc:
         if wants_json(request):
             raise
-        return _error_page(request, 504, "Too slow", f"{exc}. Try fewer samples.")
+        return render_error_page(request, 504, "Too slow", f"{exc}. Try fewer samples.")
     # The unit system of the page (the answer stays SI): a switch just pressed on the
     # results page (its ``units`` field), else the browser's cookie, else RSO_UNITS.
     choice = (await request.form()).get("units")
@@ -327,14 +329,14 @@ async def form_read_wind(request: Request, runner: RunnerDep) -> Response:
             name = _WIND_TEXT_FIELDS.get(err.field.split(".")[0], "wind_text")
             state.add_error(name, err.message)
         return respond(
-            request, error_body(exc.errors), lambda: _form_page(request, state, 422), 422
+            request, error_body(exc.errors), lambda: render_plan_form(request, state, 422), 422
         )
 
     def page() -> Response:
         state = forms.with_wind(values, wind.model_dump(mode="json", exclude_none=True))
         state.notes = [f"Read {len(wind.levels)} levels into the table: check them, then Assess."]
         state.notes += list(getattr(wind, "notes", []) or [])
-        return _form_page(request, state)
+        return render_plan_form(request, state)
 
     return respond(request, wind.model_dump(mode="json"), page)
 
@@ -373,7 +375,7 @@ async def form_read_ork(request: Request, settings: SettingsDep) -> Response:
         state = forms.state_with_errors(values, rows, [])
         for err in exc.errors:
             state.add_error(_ORK_FIELDS.get(err.field, "ork_file"), err.message)
-        return _form_page(request, state, status)
+        return render_plan_form(request, state, status)
     if wants_json(request):
         return JSONResponse(answer.model_dump(mode="json"))
     state = forms.with_ork(values, answer.plan, answer.not_in_plan)
@@ -392,7 +394,7 @@ async def form_read_ork(request: Request, settings: SettingsDep) -> Response:
             "The file's simulation wind is not put in the wind table: give the day's wind."
         )
     state.ork_notes += answer.notes
-    return _form_page(request, state)
+    return render_plan_form(request, state)
 
 
 @router.post("/edit", response_class=HTMLResponse, include_in_schema=False)
@@ -403,12 +405,12 @@ async def edit_page(request: Request) -> Response:
     except PlanError as exc:
         if wants_json(request):
             raise
-        return _error_page(request, 422, "No plan to edit", exc.errors)
+        return render_error_page(request, 422, "No plan to edit", exc.errors)
     data = {"plan": plan.model_dump(mode="json", exclude_none=True)}
     return respond(
         request,
         data,
-        lambda: _form_page(
+        lambda: render_plan_form(
             request,
             forms.form_from_plan(plan.model_dump(mode="json"), unitsys.for_request(request).system),
         ),
@@ -426,7 +428,7 @@ async def zones_file(
         check_sample_cap(plan, settings)
         text = await runner.run(zones_text, plan, fmt, motor_lookup(request, plan))
     except PlanError as exc:
-        return _error_page(request, 422, f"No zones file ({fmt})", exc.errors)
+        return render_error_page(request, 422, f"No zones file ({fmt})", exc.errors)
     return zones_response(text, fmt)
 
 
@@ -438,7 +440,7 @@ async def map_page(request: Request, settings: SettingsDep, runner: RunnerDep) -
     except PlanError as exc:
         if wants_json(request):
             raise
-        return _error_page(request, 422, "No map", exc.errors)
+        return render_error_page(request, 422, "No map", exc.errors)
 
     # Uploaded offline tiles (app/services/tiles.py) are drawn instead of OpenStreetMap's.
     offline = tiles_service.current_info(settings.db_path)

@@ -108,7 +108,7 @@ async def save_plan_form(request: Request, store: StoreDep) -> Response:
     check_page_write(request, form)
     try:
         plan = _plan_from_form(form)
-        name = _text(form, "name") or service.default_plan_name(plan)
+        name = form_text(form, "name") or service.default_plan_name(plan)
         if len(name) > 200:  # as ?name= of POST /api/v1/plans: refused, never cut
             raise PlanError.single("name", f"at most 200 characters (this one has {len(name)})")
     except PlanError as exc:
@@ -137,14 +137,14 @@ async def import_plan_form(request: Request, store: StoreDep, settings: Settings
     return RedirectResponse(f"/plans/{row.id}", 303)
 
 
-def _text(form: FormData, key: str) -> str:
+def form_text(form: FormData, key: str) -> str:
     value = form.get(key)
     return value.strip() if isinstance(value, str) else ""
 
 
 def _plan_from_form(form: FormData) -> Plan:
     # "plan_json" is the hidden field the results page carries its plan in.
-    text = _text(form, "plan") or _text(form, "plan_json")
+    text = form_text(form, "plan") or form_text(form, "plan_json")
     if not text:
         raise PlanError.single("plan", "no plan was sent")
     return validate(Plan, jsonsafe.loads(text, "plan"))
@@ -153,7 +153,7 @@ def _plan_from_form(form: FormData) -> Plan:
 # -- one plan ----------------------------------------------------------------------------
 
 
-def _plan_page(
+def render_plan_page(
     request: Request,
     store: Store,
     plan_id: str,
@@ -188,17 +188,17 @@ def _landing_on(request: Request, data: dict[str, Any], form: dict[str, str] | N
 
 @router.get("/plans/{plan_id}.json")
 def plan_json(plan_id: str, request: Request, store: StoreDep) -> Response:
-    return _plan_page(request, store, plan_id)
+    return render_plan_page(request, store, plan_id)
 
 
 @router.get("/plans/{plan_id}", response_class=HTMLResponse)
 def plan_page(plan_id: str, request: Request, store: StoreDep) -> Response:
-    return page_or_404(request, partial(_plan_page, request, store, plan_id))
+    return page_or_404(request, partial(render_plan_page, request, store, plan_id))
 
 
 def _wind_from_form(form: FormData) -> Wind:
-    fmt = _text(form, "wind_format") or "json"
-    text = _text(form, "wind_text")
+    fmt = form_text(form, "wind_format") or "json"
+    text = form_text(form, "wind_text")
     if fmt not in WIND_FORMATS:
         raise PlanError.single("wind_format", f"{fmt!r} is not one of {', '.join(WIND_FORMATS)}")
     if not text:
@@ -210,7 +210,7 @@ def _wind_from_form(form: FormData) -> Wind:
             errors = [FieldError("wind_text", e.message) for e in exc.errors]
             raise PlanError(errors) from exc
     if fmt != "json":
-        return wind_service.parse(fmt, text, _text(form, "station") or None)
+        return wind_service.parse(fmt, text, form_text(form, "station") or None)
     return validate(Wind, jsonsafe.loads(text, "wind_text", "wind"), "wind")
 
 
@@ -221,17 +221,17 @@ async def assess_form(
     form = await request.form()
     check_page_write(request, form)
     saved: PlanRow = await run_in_threadpool(service.require_plan, store, plan_id)
-    echo = {k: _text(form, k) for k in ("wind_format", "wind_text", "station", "launch_time")}
+    echo = {k: form_text(form, k) for k in ("wind_format", "wind_text", "station", "launch_time")}
     try:
         wind = _wind_from_form(form)
-        launch = datetimes.iso_utc(_text(form, "launch_time"), "launch_time")
+        launch = datetimes.iso_utc(form_text(form, "launch_time"), "launch_time")
         day = validate(AssessmentIn, {"wind": wind, "launch_time": launch})
         plan = profiled(request, service.assessment_input(saved.plan, day))
         check_sample_cap(plan, settings)
         motors = await run_in_threadpool(motors_for, store, plan)
         answer = await runner.run(service.run_input, plan, motors)
     except PlanError as exc:
-        return _plan_page(request, store, plan_id, exc.errors, 422, echo)
+        return render_plan_page(request, store, plan_id, exc.errors, 422, echo)
     row = await run_in_threadpool(
         store.add_assessment, plan_id, service.new_assessment(plan, answer)
     )
@@ -247,11 +247,11 @@ async def decide_form(
     form = await request.form()
     check_page_write(request, form)
     row = await run_in_threadpool(service.require_assessment, store, assessment_id)
-    status = _text(form, "status")
-    name, role, note = _text(form, "name"), _text(form, "role"), _text(form, "note")
-    supersedes = _text(form, "supersedes") or None
+    status = form_text(form, "status")
+    name, role, note = form_text(form, "name"), form_text(form, "role"), form_text(form, "note")
+    supersedes = form_text(form, "supersedes") or None
     # The PDF signed is the one the page offered: in the page's units (its hidden field).
-    units = unitsys.chosen(request, settings.units, _text(form, "units") or None)
+    units = unitsys.chosen(request, settings.units, form_text(form, "units") or None)
     errors = []
     if status not in ("go", "no_go"):
         errors.append(FieldError("status", "choose go or no-go"))
@@ -286,5 +286,5 @@ async def decide_form(
             errors.append(FieldError("supersedes", str(exc)))
     if errors:
         echo = {"status": status, "name": name, "role": role, "note": note}
-        return _plan_page(request, store, row.plan_id, errors, 422, echo)
+        return render_plan_page(request, store, row.plan_id, errors, 422, echo)
     return RedirectResponse(f"/plans/{row.plan_id}#decisions", 303)

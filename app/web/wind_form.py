@@ -28,7 +28,7 @@ from app.examples import example_plan
 from app.schemas.plan import Wind
 from app.web import forms, unitsys
 from app.web.auth import check_page_write
-from app.web.pages import _error_page, _form_page, read_form
+from app.web.pages import read_form, render_error_page, render_plan_form
 
 router = APIRouter(include_in_schema=False)
 
@@ -64,7 +64,7 @@ async def form_from_wind(request: Request) -> Response:
             raise PlanError.single("wind_json", "no profile was sent: read one on /wind first")
         wind = validate(Wind, jsonsafe.loads(text, "wind_json"))
     except PlanError as exc:
-        return _error_page(request, 422, "The profile did not reach the form", exc.errors)
+        return render_error_page(request, 422, "The profile did not reach the form", exc.errors)
     raw = form.get("form_values")
     kept = kept_values(raw if isinstance(raw, str) else "")
     system = unitsys.for_request(request).system
@@ -77,7 +77,7 @@ async def form_from_wind(request: Request) -> Response:
         "check them, then Assess."
     ]
     state.notes += list(wind.notes or [])
-    return _form_page(request, state)
+    return render_plan_form(request, state)
 
 
 @router.post("/form/units", response_class=HTMLResponse)
@@ -89,8 +89,8 @@ async def form_in_units(request: Request) -> Response:
     target = values.pop("units_to", "")
     if target not in unitsys.SYSTEMS:
         errors = [FieldError("units_to", "choose us or metric")]
-        return _error_page(request, 422, "No such unit system", errors)
+        return render_error_page(request, 422, "No such unit system", errors)
     units = unitsys.Units(target)  # type: ignore[arg-type]
     switched = forms.switched(values, units.system)
     state = forms.FormState(values=switched, wind_rows=forms.wind_rows_in(switched) or [0])
-    return unitsys.remember(_form_page(request, state), units)
+    return unitsys.remember(render_plan_form(request, state), units)

@@ -295,7 +295,7 @@ def _kept(response: Response, form: FormData, units: Units) -> Response:
     return response
 
 
-def _page(
+def render_wind_page(
     request: Request,
     name: str,
     data: dict[str, Any],
@@ -323,7 +323,7 @@ def _page(
 
 @router.get("/wind", response_class=Response)
 def wind_page(request: Request) -> Response:
-    return _page(request, "wind_parse.html", parse_page_data(), {"format": "f214"})
+    return render_wind_page(request, "wind_parse.html", parse_page_data(), {"format": "f214"})
 
 
 def _saved_plans(store: Store, limit: int = 10) -> list[dict[str, str]]:
@@ -349,12 +349,12 @@ async def wind_parse_form(request: Request, settings: SettingsDep, store: StoreD
             reference_date=_date(form, "date"),
         )
     except PlanError as exc:
-        return _page(request, "wind_parse.html", parse_page_data(), echo, exc.errors)
+        return render_wind_page(request, "wind_parse.html", parse_page_data(), echo, exc.errors)
     data = parse_page_data(wind)
     if not wants_json(request):
         data["saved_plans"] = await run_in_threadpool(_saved_plans, store)
     units = _units(request, form, settings)
-    return _kept(_page(request, "wind_parse.html", data, echo, units=units), form, units)
+    return _kept(render_wind_page(request, "wind_parse.html", data, echo, units=units), form, units)
 
 
 # -- the sky: a METAR or TAF read back (issue 19) -------------------------------------------
@@ -377,10 +377,10 @@ async def metar_form(request: Request, settings: SettingsDep) -> Response:
         weather = sky_service.read_text(echo["metar_text"], when)
     except PlanError as exc:
         errors = [FieldError(f"metar_{e.field}", e.message) for e in exc.errors]
-        return _page(request, "wind_parse.html", parse_page_data(), echo, errors)
+        return render_wind_page(request, "wind_parse.html", parse_page_data(), echo, errors)
     data = {**parse_page_data(), "sky": weather.model_dump(mode="json")}
     units = _units(request, form, settings)
-    return _kept(_page(request, "wind_parse.html", data, echo, units=units), form, units)
+    return _kept(render_wind_page(request, "wind_parse.html", data, echo, units=units), form, units)
 
 
 # -- the launch window ---------------------------------------------------------------------
@@ -388,7 +388,7 @@ async def metar_form(request: Request, settings: SettingsDep) -> Response:
 
 @router.get("/window", response_class=Response)
 def window_page(request: Request) -> Response:
-    return _page(request, "wind_window.html", {"window": None}, {"source": "forecast"})
+    return render_wind_page(request, "wind_window.html", {"window": None}, {"source": "forecast"})
 
 
 def _plan_from(form: FormData) -> Plan:
@@ -425,13 +425,15 @@ async def window_form(request: Request, settings: SettingsDep, runner: RunnerDep
         results = await assess_hours(runner, plan, hours, motor_lookup(request, plan), skies)
         answer = window_service.combine(plan, results)
     except PlanError as exc:
-        return _page(request, "wind_window.html", {"window": None}, echo, exc.errors)
+        return render_wind_page(request, "wind_window.html", {"window": None}, echo, exc.errors)
     except ServiceUnavailable as exc:
         error = FieldError("service", str(exc))
-        return _page(request, "wind_window.html", {"window": None}, echo, [error])
+        return render_wind_page(request, "wind_window.html", {"window": None}, echo, [error])
     units = _units(request, form, settings)
     data = window_page_data(answer, plan, units)
-    return _kept(_page(request, "wind_window.html", data, echo, units=units), form, units)
+    return _kept(
+        render_wind_page(request, "wind_window.html", data, echo, units=units), form, units
+    )
 
 
 def _hours_from(text: str) -> list[tuple[datetime, Wind]]:

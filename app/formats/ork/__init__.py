@@ -48,11 +48,11 @@ from __future__ import annotations
 import numpy as np
 
 from app.formats.ork.archive import parse_xml, unpack
-from app.formats.ork.masses import _weigh
+from app.formats.ork.masses import weigh
 from app.formats.ork.model import (
-    _PODS,
     MAX_UNPACKED_BYTES,
     PARACHUTE_AUTO_CD,
+    POD_TAGS,
     STREAMER_MAX_AUTO_CD,
     SUPPORTED_MINOR_VERSIONS,
     Branch,
@@ -70,11 +70,11 @@ from app.formats.ork.model import (
     Simulation,
     WindLevel,
 )
-from app.formats.ork.parts import _configurations, _fin_sets, _motors, _recovery
+from app.formats.ork.parts import read_configurations, read_fin_sets, read_motors, read_recovery
 from app.formats.ork.shapes import equivalent_trapezoid, nose_profile
-from app.formats.ork.simulations import _simulations, _version
-from app.formats.ork.tree import _layout_stage, _walk
-from app.formats.ork.values import MAX_MAGNITUDE, _children, _name, _num, _text
+from app.formats.ork.simulations import read_simulations, read_version
+from app.formats.ork.tree import layout_stage, walk_placed
+from app.formats.ork.values import MAX_MAGNITUDE, child_number, child_text, children_of, name_of
 
 __all__ = [
     "Branch",
@@ -112,56 +112,60 @@ def read_ork(data: bytes, max_bytes: int = MAX_UNPACKED_BYTES) -> OrkDesign:
     not read.
     """
     root = parse_xml(unpack(data, max_bytes))
-    version, minor, notes = _version(root)
+    version, minor, notes = read_version(root)
     rocket = root.find("rocket")
     if rocket is None:
         raise OrkError("no <rocket> element: not an OpenRocket design")
-    stages = [c for c in _children(rocket) if c.tag == "stage"]
+    stages = [c for c in children_of(rocket) if c.tag == "stage"]
     if not stages:
         raise OrkError("the rocket has no stage (no <stage> under <rocket><subcomponents>)")
     ignored: list[str] = []
-    sustainer = _layout_stage(stages[0], 0.0, ignored)
+    sustainer = layout_stage(stages[0], 0.0, ignored)
     if sustainer.length <= 0:
         raise OrkError(
-            f"stage '{_name(stages[0])}' has no nose cone, transition or body tube with a length"
+            f"stage '{name_of(stages[0])}' has no nose cone, transition or body tube with a length"
         )
-    body_tubes = [n for n in _walk(sustainer) if n.elem.tag == "bodytube" and n.outer_radius]
+    body_tubes = [n for n in walk_placed(sustainer) if n.elem.tag == "bodytube" and n.outer_radius]
     radii = [n.outer_radius for n in body_tubes if n.outer_radius is not None]
     nose_node = next((n for n in sustainer.children if n.elem.tag == "nosecone"), None)
     nose = None
     if nose_node is not None:
         nose = NoseCone(
-            shape=(_text(nose_node.elem, "shape") or "conical").lower(),
-            shape_parameter=_num(nose_node.elem, "shapeparameter"),
+            shape=(child_text(nose_node.elem, "shape") or "conical").lower(),
+            shape_parameter=child_number(nose_node.elem, "shapeparameter"),
             length_m=nose_node.length,
             aft_radius_m=nose_node.outer_radius,
         )
     overrides: list[str] = []
     skipped: list[str] = []
     with np.errstate(all="ignore"):
-        mass, cg = _weigh(sustainer, None, [], overrides, skipped, minor)
-    override_mass = _num(rocket, "overridemass")
+        mass, cg = weigh(sustainer, None, [], overrides, skipped, minor)
+    override_mass = child_number(rocket, "overridemass")
     if override_mass is not None:
-        overrides.append(_name(rocket))
+        overrides.append(name_of(rocket))
         mass = override_mass
-    pods = [f"{n.elem.tag} '{_name(n.elem)}'" for n in _walk(sustainer) if n.elem.tag in _PODS]
-    motors = _motors(sustainer)
+    pods = [
+        f"{n.elem.tag} '{name_of(n.elem)}'"
+        for n in walk_placed(sustainer)
+        if n.elem.tag in POD_TAGS
+    ]
+    motors = read_motors(sustainer)
     clusters = sorted(
         {f"{m.mount_name} ({m.cluster_count} motors)" for m in motors if m.cluster_count > 1}
     )
     return OrkDesign(
         version=version,
         creator=root.get("creator"),
-        rocket_name=_text(rocket, "name"),
-        stage_names=tuple(_name(s) for s in stages),
+        rocket_name=child_text(rocket, "name"),
+        stage_names=tuple(name_of(s) for s in stages),
         overall_length_m=sustainer.length,
         max_body_diameter_m=2 * max(radii) if radii else None,
         nose=nose,
-        fin_sets=tuple(_fin_sets(sustainer)),
-        recovery=tuple(_recovery(sustainer)),
+        fin_sets=tuple(read_fin_sets(sustainer)),
+        recovery=tuple(read_recovery(sustainer)),
         motors=tuple(motors),
-        configurations=tuple(_configurations(rocket)),
-        simulations=tuple(_simulations(root)),
+        configurations=tuple(read_configurations(rocket)),
+        simulations=tuple(read_simulations(root)),
         mass=ComponentMass(
             mass_kg=mass,
             cg_from_nose_m=cg,

@@ -21,10 +21,10 @@ PARACHUTE_AUTO_CD = 0.8
 STREAMER_MAX_AUTO_CD = 0.4
 """OpenRocket's ``Streamer.MAX_COMPUTED_CD``: the cap of its automatic streamer Cd."""
 
-_BODY = {"nosecone", "transition", "bodytube"}
-_FINS = {"trapezoidfinset", "ellipticalfinset", "freeformfinset"}
-_RECOVERY = {"parachute", "streamer"}
-_INTERNAL = {
+BODY_TAGS = {"nosecone", "transition", "bodytube"}
+FIN_TAGS = {"trapezoidfinset", "ellipticalfinset", "freeformfinset"}
+RECOVERY_TAGS = {"parachute", "streamer"}
+INTERNAL_TAGS = {
     "innertube",
     "centeringring",
     "bulkhead",
@@ -34,8 +34,8 @@ _INTERNAL = {
     "masscomponent",
     "shockcord",
 }
-_PODS = {"podset", "parallelstage", "boosterset"}
-_NOT_WEIGHED = {"railbutton", "tubefinset"}
+POD_TAGS = {"podset", "parallelstage", "boosterset"}
+NOT_WEIGHED_TAGS = {"railbutton", "tubefinset"}
 
 
 class OrkError(ValueError):

@@ -4,53 +4,53 @@ from __future__ import annotations
 
 from xml.etree.ElementTree import Element
 
-from app.formats.ork.masses import _cluster_count
+from app.formats.ork.masses import count_in_cluster
 from app.formats.ork.model import (
-    _FINS,
-    _RECOVERY,
+    FIN_TAGS,
+    RECOVERY_TAGS,
     Configuration,
     Deployment,
     FinSet,
     Motor,
     RecoveryDevice,
 )
-from app.formats.ork.shapes import _fin_planform, _polygon, equivalent_trapezoid
-from app.formats.ork.tree import _Placed, _walk
-from app.formats.ork.values import _density, _float, _name, _num, _text
+from app.formats.ork.shapes import equivalent_trapezoid, fin_planform, polygon_area
+from app.formats.ork.tree import Placed, walk_placed
+from app.formats.ork.values import child_number, child_text, material_density, name_of, number_in
 
 # --- motors, recovery, configurations ------------------------------------------------------
 
 
-def _motors(node: _Placed) -> list[Motor]:
+def read_motors(node: Placed) -> list[Motor]:
     out: list[Motor] = []
-    for item in _walk(node):
+    for item in walk_placed(node):
         mount = item.elem.find("motormount")
         if mount is None:
             continue
-        overhang = _num(mount, "overhang") or 0.0
+        overhang = child_number(mount, "overhang") or 0.0
         aft_end = item.x_top + item.length + overhang
-        count = _cluster_count(item.elem) if item.elem.tag == "innertube" else 1
+        count = count_in_cluster(item.elem) if item.elem.tag == "innertube" else 1
         for motor in mount.findall("motor"):
             config_id = motor.get("configid") or ""
-            delay_text = (_text(motor, "delay") or "").lower()
+            delay_text = (child_text(motor, "delay") or "").lower()
             curve = []
             for point in motor.findall("thrustcurvepoint"):
-                values = [_float(v) for v in (point.text or "").split(",")]
+                values = [number_in(v) for v in (point.text or "").split(",")]
                 if len(values) == 4 and all(v is not None for v in values):
                     t, f, cg, m = (float(v) for v in values if v is not None)
                     curve.append((t, f, cg, m))
             out.append(
                 Motor(
                     config_id=config_id,
-                    designation=_text(motor, "designation"),
-                    manufacturer=_text(motor, "manufacturer"),
-                    diameter_m=_num(motor, "diameter"),
-                    length_m=_num(motor, "length"),
-                    delay_s=None if delay_text in {"", "none"} else _float(delay_text),
+                    designation=child_text(motor, "designation"),
+                    manufacturer=child_text(motor, "manufacturer"),
+                    diameter_m=child_number(motor, "diameter"),
+                    length_m=child_number(motor, "length"),
+                    delay_s=None if delay_text in {"", "none"} else number_in(delay_text),
                     plugged=delay_text == "none",
                     thrust_curve=tuple(curve),
                     aft_end_from_nose_m=aft_end,
-                    mount_name=_name(item.elem),
+                    mount_name=name_of(item.elem),
                     cluster_count=count,
                 )
             )
@@ -59,32 +59,32 @@ def _motors(node: _Placed) -> list[Motor]:
 
 def _deployment(elem: Element) -> Deployment:
     return Deployment(
-        event=(_text(elem, "deployevent") or "ejection").lower(),
-        altitude_m=_num(elem, "deployaltitude"),
-        delay_s=_num(elem, "deploydelay"),
+        event=(child_text(elem, "deployevent") or "ejection").lower(),
+        altitude_m=child_number(elem, "deployaltitude"),
+        delay_s=child_number(elem, "deploydelay"),
     )
 
 
-def _recovery(node: _Placed) -> list[RecoveryDevice]:
+def read_recovery(node: Placed) -> list[RecoveryDevice]:
     out = []
-    for item in _walk(node):
+    for item in walk_placed(node):
         elem = item.elem
-        if elem.tag not in _RECOVERY:
+        if elem.tag not in RECOVERY_TAGS:
             continue
         by_config = {
             conf.get("configid") or "": _deployment(conf)
             for conf in elem.findall("deploymentconfiguration")
         }
-        cd_text = _text(elem, "cd")
+        cd_text = child_text(elem, "cd")
         out.append(
             RecoveryDevice(
-                name=_name(elem),
+                name=name_of(elem),
                 kind=elem.tag,
-                diameter_m=_num(elem, "diameter") if elem.tag == "parachute" else None,
-                strip_length_m=_num(elem, "striplength"),
-                strip_width_m=_num(elem, "stripwidth"),
-                cd=None if cd_text is None or cd_text.lower() == "auto" else _float(cd_text),
-                surface_density_kgm2=_density(elem),
+                diameter_m=child_number(elem, "diameter") if elem.tag == "parachute" else None,
+                strip_length_m=child_number(elem, "striplength"),
+                strip_width_m=child_number(elem, "stripwidth"),
+                cd=None if cd_text is None or cd_text.lower() == "auto" else number_in(cd_text),
+                surface_density_kgm2=material_density(elem),
                 deployment=_deployment(elem),
                 by_configuration=by_config,
             )
@@ -92,37 +92,37 @@ def _recovery(node: _Placed) -> list[RecoveryDevice]:
     return out
 
 
-def _fin_sets(stage: _Placed) -> list[FinSet]:
+def read_fin_sets(stage: Placed) -> list[FinSet]:
     tail = stage.x_top + stage.length
     out = []
-    for item in _walk(stage):
+    for item in walk_placed(stage):
         elem = item.elem
-        if elem.tag not in _FINS:
+        if elem.tag not in FIN_TAGS:
             continue
-        planform = _fin_planform(elem)
+        planform = fin_planform(elem)
         if planform is None:
             continue
         points, length = planform
-        area, cx = _polygon(points)
-        count = int(_num(elem, "fincount") or _num(elem, "instancecount") or 1)
+        area, cx = polygon_area(points)
+        count = int(child_number(elem, "fincount") or child_number(elem, "instancecount") or 1)
         zeroed = False
         if elem.tag == "trapezoidfinset":
-            root = _num(elem, "rootchord") or 0.0
-            tip = _num(elem, "tipchord") or 0.0
-            span = _num(elem, "height") or 0.0
-            sweep = _num(elem, "sweeplength") or 0.0
+            root = child_number(elem, "rootchord") or 0.0
+            tip = child_number(elem, "tipchord") or 0.0
+            span = child_number(elem, "height") or 0.0
+            sweep = child_number(elem, "sweeplength") or 0.0
         else:
             ys = [p[1] for p in points]
             span = max(ys) - min(ys)
             root_pts = [p[0] for p in points if abs(p[1] - min(ys)) < 1e-9]
             root = (max(root_pts) - min(root_pts)) if len(root_pts) >= 2 else length
             if elem.tag == "ellipticalfinset":
-                root = _num(elem, "rootchord") or length
+                root = child_number(elem, "rootchord") or length
             root, tip, sweep, zeroed = equivalent_trapezoid(area, span, root, cx)
         trailing = item.x_top + length
         out.append(
             FinSet(
-                name=_name(elem),
+                name=name_of(elem),
                 kind=elem.tag,
                 fin_count=count,
                 root_chord_m=root,
@@ -139,7 +139,7 @@ def _fin_sets(stage: _Placed) -> list[FinSet]:
     return out
 
 
-def _configurations(rocket: Element) -> list[Configuration]:
+def read_configurations(rocket: Element) -> list[Configuration]:
     out = []
     for conf in rocket.findall("motorconfiguration"):
         config_id = conf.get("configid")
@@ -148,7 +148,7 @@ def _configurations(rocket: Element) -> list[Configuration]:
         out.append(
             Configuration(
                 config_id=config_id,
-                name=_text(conf, "name"),
+                name=child_text(conf, "name"),
                 default=(conf.get("default") or "").lower() == "true",
             )
         )

@@ -10,7 +10,7 @@ from xml.etree.ElementTree import Element
 import numpy as np
 
 from app.formats.ork.model import OrkError
-from app.formats.ork.values import MAX_MAGNITUDE, _float, _name, _num
+from app.formats.ork.values import MAX_MAGNITUDE, child_number, name_of, number_in
 
 # --- shapes --------------------------------------------------------------------------------
 
@@ -51,7 +51,9 @@ def nose_profile(
     return np.sqrt(np.clip(rho**2 - (fineness - xs) ** 2, 0.0, None)) + 1 - rho
 
 
-def _shell(radius_fn: np.ndarray, x: np.ndarray, thickness_m: float | None) -> tuple[float, float]:
+def shell_volume(
+    radius_fn: np.ndarray, x: np.ndarray, thickness_m: float | None
+) -> tuple[float, float]:
     """(volume m^3, centroid x) of a body of revolution r(x): a shell of the given wall
     thickness (measured normal to the surface), or solid when ``thickness_m`` is None."""
     r = radius_fn
@@ -69,7 +71,7 @@ def _shell(radius_fn: np.ndarray, x: np.ndarray, thickness_m: float | None) -> t
     return volume, float(np.trapezoid(area * x, x) / volume)
 
 
-def _polygon(points: Sequence[tuple[float, float]]) -> tuple[float, float]:
+def polygon_area(points: Sequence[tuple[float, float]]) -> tuple[float, float]:
     """(area, centroid x) of a closed planform (shoelace); the area is positive."""
     pts = list(points)
     if len(pts) < 3:
@@ -110,18 +112,18 @@ def equivalent_trapezoid(
     return root_m, tip, sweep, zeroed
 
 
-def _fin_planform(elem: Element) -> tuple[list[tuple[float, float]], float] | None:
+def fin_planform(elem: Element) -> tuple[list[tuple[float, float]], float] | None:
     """The planform of one fin (x from the root's leading edge, y outward) and its length."""
     kind = elem.tag
     if kind == "trapezoidfinset":
-        root = _num(elem, "rootchord") or 0.0
-        tip = _num(elem, "tipchord") or 0.0
-        span = _num(elem, "height") or 0.0
-        sweep = _num(elem, "sweeplength") or 0.0
+        root = child_number(elem, "rootchord") or 0.0
+        tip = child_number(elem, "tipchord") or 0.0
+        span = child_number(elem, "height") or 0.0
+        sweep = child_number(elem, "sweeplength") or 0.0
         return [(0.0, 0.0), (sweep, span), (sweep + tip, span), (root, 0.0)], root
     if kind == "ellipticalfinset":
-        root = _num(elem, "rootchord") or 0.0
-        span = _num(elem, "height") or 0.0
+        root = child_number(elem, "rootchord") or 0.0
+        span = child_number(elem, "height") or 0.0
         t = np.linspace(0.0, math.pi, 121)
         xs = root / 2 - root / 2 * np.cos(t)
         ys = span * np.sin(t)
@@ -132,9 +134,9 @@ def _fin_planform(elem: Element) -> tuple[list[tuple[float, float]], float] | No
             return None
         pts = []
         for point in holder.findall("point"):
-            px, py = _float(point.get("x")), _float(point.get("y"))
+            px, py = number_in(point.get("x")), number_in(point.get("y"))
             if px is None or py is None or max(abs(px), abs(py)) > MAX_MAGNITUDE:
-                raise OrkError(f"{_name(elem)}: a fin point without a number x or y in range")
+                raise OrkError(f"{name_of(elem)}: a fin point without a number x or y in range")
             pts.append((px, py))
         if len(pts) < 3:
             return None

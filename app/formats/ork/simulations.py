@@ -16,7 +16,7 @@ from app.formats.ork.model import (
     Simulation,
     WindLevel,
 )
-from app.formats.ork.values import _bool, _float, _num, _text
+from app.formats.ork.values import child_number, child_text, flag_in, number_in
 
 # --- simulations ---------------------------------------------------------------------------
 
@@ -30,9 +30,9 @@ def _conditions(elem: Element | None) -> Conditions:
                 continue
             reference = (wind.get("altituderef") or "msl").lower()
             for level in wind.findall("windlevel"):
-                altitude = _float(level.get("altitude"))
-                speed = _float(level.get("speed"))
-                direction = _float(level.get("direction"))
+                altitude = number_in(level.get("altitude"))
+                speed = number_in(level.get("speed"))
+                direction = number_in(level.get("direction"))
                 if altitude is None or speed is None or direction is None:
                     raise OrkError("a wind level without a number altitude, speed or direction")
                 levels.append(
@@ -40,25 +40,25 @@ def _conditions(elem: Element | None) -> Conditions:
                         altitude_m=altitude,
                         speed_ms=speed,
                         direction_deg_from=math.degrees(direction) % 360.0,
-                        sigma_ms=_float(level.get("standarddeviation")),
+                        sigma_ms=number_in(level.get("standarddeviation")),
                     )
                 )
-    direction = _num(elem, "winddirection")
+    direction = child_number(elem, "winddirection")
     return Conditions(
-        config_id=_text(elem, "configid"),
-        rod_length_m=_num(elem, "launchrodlength"),
-        rod_angle_deg=_num(elem, "launchrodangle"),
-        rod_direction_deg=_num(elem, "launchroddirection"),
-        launch_into_wind=_bool(_text(elem, "launchintowind")),
-        wind_average_ms=_num(elem, "windaverage"),
-        wind_turbulence=_num(elem, "windturbulence"),
+        config_id=child_text(elem, "configid"),
+        rod_length_m=child_number(elem, "launchrodlength"),
+        rod_angle_deg=child_number(elem, "launchrodangle"),
+        rod_direction_deg=child_number(elem, "launchroddirection"),
+        launch_into_wind=flag_in(child_text(elem, "launchintowind")),
+        wind_average_ms=child_number(elem, "windaverage"),
+        wind_turbulence=child_number(elem, "windturbulence"),
         wind_direction_deg_from=None if direction is None else math.degrees(direction) % 360.0,
-        wind_model=_text(elem, "windmodeltype"),
+        wind_model=child_text(elem, "windmodeltype"),
         wind_levels=tuple(levels),
         wind_levels_reference=reference,
-        altitude_m=_num(elem, "launchaltitude"),
-        latitude_deg=_num(elem, "launchlatitude"),
-        longitude_deg=_num(elem, "launchlongitude"),
+        altitude_m=child_number(elem, "launchaltitude"),
+        latitude_deg=child_number(elem, "launchlatitude"),
+        longitude_deg=child_number(elem, "launchlongitude"),
     )
 
 
@@ -83,13 +83,13 @@ def _branch(elem: Element) -> Branch:
     data[~np.isfinite(data)] = np.nan
     events = []
     for event in elem.findall("event"):
-        t = _float(event.get("time"))
+        t = number_in(event.get("time"))
         if t is not None:
             events.append(((event.get("type") or "").lower(), t))
     return Branch(name=elem.get("name") or "", types=types, data=data, events=tuple(events))
 
 
-def _simulations(root: Element) -> list[Simulation]:
+def read_simulations(root: Element) -> list[Simulation]:
     holder = root.find("simulations")
     if holder is None:
         return []
@@ -100,13 +100,13 @@ def _simulations(root: Element) -> list[Simulation]:
         branches: list[Branch] = []
         if data is not None:
             for key, value in data.attrib.items():
-                number = _float(value)
+                number = number_in(value)
                 if number is not None:
                     figures[key.lower()] = number
             branches = [_branch(b) for b in data.findall("databranch")]
         out.append(
             Simulation(
-                name=_text(sim, "name") or "",
+                name=child_text(sim, "name") or "",
                 status=sim.get("status"),
                 conditions=_conditions(sim.find("conditions")),
                 figures=figures,
@@ -119,7 +119,7 @@ def _simulations(root: Element) -> list[Simulation]:
 # --- the whole file ------------------------------------------------------------------------
 
 
-def _version(root: Element) -> tuple[str, int, list[str]]:
+def read_version(root: Element) -> tuple[str, int, list[str]]:
     version = (root.get("version") or "").strip()
     match = re.fullmatch(r"(\d+)\.(\d+)", version)
     if not match:

@@ -6,35 +6,42 @@ from collections.abc import Iterable
 from dataclasses import dataclass, field
 from xml.etree.ElementTree import Element
 
-from app.formats.ork.model import _BODY, _FINS, _INTERNAL, _NOT_WEIGHED, _PODS, _RECOVERY
-from app.formats.ork.shapes import _fin_planform
-from app.formats.ork.values import _axial, _children, _name, _num
+from app.formats.ork.model import (
+    BODY_TAGS,
+    FIN_TAGS,
+    INTERNAL_TAGS,
+    NOT_WEIGHED_TAGS,
+    POD_TAGS,
+    RECOVERY_TAGS,
+)
+from app.formats.ork.shapes import fin_planform
+from app.formats.ork.values import axial_placement, child_number, children_of, name_of
 
 # --- the component tree --------------------------------------------------------------------
 
 
 @dataclass
-class _Placed:
+class Placed:
     elem: Element
     x_top: float
     length: float
-    children: list[_Placed] = field(default_factory=list)
+    children: list[Placed] = field(default_factory=list)
     outer_radius: float | None = None  # body tube / inner tube outer radius
     inner_radius: float | None = None
 
 
 def _component_length(elem: Element) -> float:
     tag = elem.tag
-    if tag in _FINS:
-        planform = _fin_planform(elem)
+    if tag in FIN_TAGS:
+        planform = fin_planform(elem)
         return planform[1] if planform else 0.0
-    if tag in _RECOVERY or tag in {"masscomponent", "shockcord"}:
-        return _num(elem, "packedlength") or 0.0
-    return _num(elem, "length") or 0.0
+    if tag in RECOVERY_TAGS or tag in {"masscomponent", "shockcord"}:
+        return child_number(elem, "packedlength") or 0.0
+    return child_number(elem, "length") or 0.0
 
 
-def _place(elem: Element, parent: _Placed, previous_end: float) -> _Placed:
-    method, offset = _axial(elem)
+def _place(elem: Element, parent: Placed, previous_end: float) -> Placed:
+    method, offset = axial_placement(elem)
     length = _component_length(elem)
     if method == "absolute":
         x = offset
@@ -46,31 +53,31 @@ def _place(elem: Element, parent: _Placed, previous_end: float) -> _Placed:
         x = parent.x_top + parent.length - length + offset
     else:  # after
         x = previous_end + offset
-    return _Placed(elem, x, length)
+    return Placed(elem, x, length)
 
 
-def _layout_stage(stage: Element, x_top: float, ignored: list[str]) -> _Placed:
-    placed = _Placed(stage, x_top, 0.0)
+def layout_stage(stage: Element, x_top: float, ignored: list[str]) -> Placed:
+    placed = Placed(stage, x_top, 0.0)
     cursor = x_top
-    body: list[_Placed] = []
+    body: list[Placed] = []
     last_radius: float | None = None
-    for child in _children(stage):
-        if child.tag not in _BODY:
-            if child.tag in _PODS:
-                body_child = _Placed(child, cursor, 0.0)
+    for child in children_of(stage):
+        if child.tag not in BODY_TAGS:
+            if child.tag in POD_TAGS:
+                body_child = Placed(child, cursor, 0.0)
                 placed.children.append(body_child)
             else:
-                ignored.append(f"{child.tag} '{_name(child)}' directly in a stage")
+                ignored.append(f"{child.tag} '{name_of(child)}' directly in a stage")
             continue
         node = _place(child, placed, cursor)
         cursor = node.x_top + node.length
         if child.tag == "bodytube":
-            node.outer_radius = _num(child, "radius")
-            thickness = _num(child, "thickness")
+            node.outer_radius = child_number(child, "radius")
+            thickness = child_number(child, "thickness")
             if node.outer_radius is not None and thickness is not None:
                 node.inner_radius = max(node.outer_radius - thickness, 0.0)
         elif child.tag in {"nosecone", "transition"}:
-            node.outer_radius = _num(child, "aftradius")
+            node.outer_radius = child_number(child, "aftradius")
         body.append(node)
         placed.children.append(node)
     # An "auto" radius with no value follows the neighbour (OpenRocket's automatic radius).
@@ -86,20 +93,20 @@ def _layout_stage(stage: Element, x_top: float, ignored: list[str]) -> _Placed:
     return placed
 
 
-def _layout_inside(parent: _Placed, ignored: list[str]) -> None:
+def _layout_inside(parent: Placed, ignored: list[str]) -> None:
     previous_end = parent.x_top
-    for child in _children(parent.elem):
-        if child.tag in _PODS:
-            parent.children.append(_Placed(child, parent.x_top, 0.0))
+    for child in children_of(parent.elem):
+        if child.tag in POD_TAGS:
+            parent.children.append(Placed(child, parent.x_top, 0.0))
             continue
-        if child.tag not in _FINS | _RECOVERY | _INTERNAL | _NOT_WEIGHED:
-            ignored.append(f"{child.tag} '{_name(child)}'")
+        if child.tag not in FIN_TAGS | RECOVERY_TAGS | INTERNAL_TAGS | NOT_WEIGHED_TAGS:
+            ignored.append(f"{child.tag} '{name_of(child)}'")
             continue
         node = _place(child, parent, previous_end)
         previous_end = node.x_top + node.length
         if child.tag in {"innertube", "tubecoupler"}:
-            node.outer_radius = _num(child, "outerradius")
-            thickness = _num(child, "thickness")
+            node.outer_radius = child_number(child, "outerradius")
+            thickness = child_number(child, "thickness")
             if node.outer_radius is None and parent.inner_radius is not None:
                 node.outer_radius = parent.inner_radius
             if node.outer_radius is not None and thickness is not None:
@@ -108,7 +115,7 @@ def _layout_inside(parent: _Placed, ignored: list[str]) -> None:
         _layout_inside(node, ignored)
 
 
-def _walk(node: _Placed) -> Iterable[_Placed]:
+def walk_placed(node: Placed) -> Iterable[Placed]:
     yield node
     for child in node.children:
-        yield from _walk(child)
+        yield from walk_placed(child)

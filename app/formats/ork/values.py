@@ -11,7 +11,7 @@ from app.formats.ork.model import OrkError
 # --- small readers -------------------------------------------------------------------------
 
 
-def _text(elem: Element | None, tag: str) -> str | None:
+def child_text(elem: Element | None, tag: str) -> str | None:
     if elem is None:
         return None
     child = elem.find(tag)
@@ -23,7 +23,7 @@ def _text(elem: Element | None, tag: str) -> str | None:
 _NUMBER = re.compile(r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?|NaN|-?Inf(?:inity)?")
 
 
-def _float(text: str | None) -> float | None:
+def number_in(text: str | None) -> float | None:
     """A number of the file; "auto 0.0125" gives 0.0125, "auto" alone or text gives None."""
     if text is None:
         return None
@@ -42,48 +42,48 @@ MAX_MAGNITUDE = 1e6
 refused (a typo of 1e300 would overflow the volumes) rather than read."""
 
 
-def _num(elem: Element | None, tag: str) -> float | None:
-    value = _float(_text(elem, tag))
+def child_number(elem: Element | None, tag: str) -> float | None:
+    value = number_in(child_text(elem, tag))
     if value is not None and abs(value) > MAX_MAGNITUDE:
-        where = _name(elem) if elem is not None else "the file"
+        where = name_of(elem) if elem is not None else "the file"
         raise OrkError(f"<{tag}> of {where!r}: {value:g} is out of range")
     return value
 
 
 def _is_auto(elem: Element, tag: str) -> bool:
-    text = _text(elem, tag)
+    text = child_text(elem, tag)
     return text is not None and text.lower().startswith("auto")
 
 
-def _bool(text: str | None) -> bool | None:
+def flag_in(text: str | None) -> bool | None:
     if text is None:
         return None
     return text.strip().lower() == "true"
 
 
-def _density(elem: Element, tag: str = "material") -> float | None:
+def material_density(elem: Element, tag: str = "material") -> float | None:
     child = elem.find(tag)
     if child is None:
         return None
-    value = _float(child.get("density"))
+    value = number_in(child.get("density"))
     if value is not None and abs(value) > MAX_MAGNITUDE:
-        raise OrkError(f"material of {_name(elem)!r}: density {value:g} is out of range")
+        raise OrkError(f"material of {name_of(elem)!r}: density {value:g} is out of range")
     return value
 
 
-def _children(elem: Element) -> list[Element]:
+def children_of(elem: Element) -> list[Element]:
     sub = elem.find("subcomponents")
     return list(sub) if sub is not None else []
 
 
-def _name(elem: Element) -> str:
-    return _text(elem, "name") or elem.tag
+def name_of(elem: Element) -> str:
+    return child_text(elem, "name") or elem.tag
 
 
-def _axial(elem: Element) -> tuple[str, float]:
+def axial_placement(elem: Element) -> tuple[str, float]:
     """(method, offset): ``<axialoffset method>`` (>= 1.8) else ``<position type>``."""
     for tag, attr in (("axialoffset", "method"), ("position", "type")):
         child = elem.find(tag)
         if child is not None:
-            return (child.get(attr) or "after").lower(), _float(child.text) or 0.0
+            return (child.get(attr) or "after").lower(), number_in(child.text) or 0.0
     return "after", 0.0

@@ -29,19 +29,19 @@ from app.schemas.ork import (
 )
 from app.schemas.plan import Plan
 from app.services.ork.configurations import (
-    _configurations,
-    _container,
-    _select,
-    _simulation,
+    container_of,
     eng_text,
+    motor_configurations,
+    select_configuration,
+    simulation_of,
     source_of,
 )
-from app.services.ork.flightdata import MACH_BIN, _burnout, _stored, _wind, drag_curve
-from app.services.ork.recovery import _device, _recovery
+from app.services.ork.flightdata import MACH_BIN, burnout_of, drag_curve, stored_simulation, wind_of
+from app.services.ork.recovery import device_entry, recovery_blocks
 from app.services.ork.schema_keys import (
-    _finite_or_error,
-    _keep_what_the_plan_takes,
-    _paths,
+    finite_or_error,
+    keep_what_the_plan_takes,
+    paths_of,
     split_known,
 )
 from app.services.ork.shapes import PLAN_NOSE_CP, plan_nose_shape
@@ -90,8 +90,8 @@ def read(
         raise PlanError.single("file", str(exc)) from exc
     source = source_of(data, file_name)
     notes: list[str] = list(design.notes)
-    configs = _configurations(design)
-    chosen = _select(configs, configuration)
+    configs = motor_configurations(design)
+    chosen = select_configuration(configs, configuration)
     config_id = chosen[0].config_id if chosen else None
     if chosen is not None and len(configs) > 1:
         how = "asked for" if configuration else "the file's selected one"
@@ -99,7 +99,7 @@ def read(
             f"motor configuration {chosen[1]!r} read ({how}); the file has {len(configs)}: "
             "choose another with configuration"
         )
-    sim = _simulation(design, config_id, notes)
+    sim = simulation_of(design, config_id, notes)
     branch = sim.branches[0] if sim and sim.branches else None
     if sim is not None and len(sim.branches) > 1:
         notes.append(
@@ -177,7 +177,7 @@ def read(
         notes.append("no fin set in the sustainer: fin fields not read")
     rocket["geometry"] = geometry
 
-    burnout = _burnout(branch, notes) if branch is not None else None
+    burnout = burnout_of(branch, notes) if branch is not None else None
     motors = chosen[2] if chosen else []
     motor = motors[0] if motors else None
     if len(motors) > 1:
@@ -242,7 +242,7 @@ def read(
         if curve:
             rocket["drag_curve"] = curve
 
-    drogue, main, main_altitude = _recovery(design, config_id, notes)
+    drogue, main, main_altitude = recovery_blocks(design, config_id, notes)
     if drogue is not None:
         rocket["drogue"] = drogue
     if main is not None:
@@ -276,7 +276,7 @@ def read(
             site["lon"] = _round(c.longitude_deg, 8)
         if c.altitude_m is not None and -500 <= c.altitude_m <= 9000:
             site["elevation_m"] = _round(c.altitude_m)
-        wind = _wind(sim, notes)
+        wind = wind_of(sim, notes)
         if wind is not None:
             plan["wind"] = wind
     if main_altitude is not None:
@@ -344,15 +344,15 @@ def read(
             notes.append(
                 f"motor.{key} = {value!r} kept beside the plan: a plan motor needs its .eng"
             )
-    _keep_what_the_plan_takes(known, unknown, notes)
-    _finite_or_error(plan)
+    keep_what_the_plan_takes(known, unknown, notes)
+    finite_or_error(plan)
     return OrkParseAnswer(
         plan=known,
-        from_file=sorted(_paths(known)),
+        from_file=sorted(paths_of(known)),
         not_in_plan=unknown,
         source=source,
         document=OrkDocument(
-            version=design.version, creator=design.creator, container=_container(data)
+            version=design.version, creator=design.creator, container=container_of(data)
         ),
         configurations=[
             OrkConfiguration(
@@ -365,8 +365,8 @@ def read(
             for c, name, ms in configs
         ],
         motor=motor_info,
-        recovery=[_device(d, configs, config_id) for d in design.recovery],
+        recovery=[device_entry(d, configs, config_id) for d in design.recovery],
         burnout=burnout,
-        stored_simulations=[_stored(s, configs, s is sim) for s in design.simulations],
+        stored_simulations=[stored_simulation(s, configs, s is sim) for s in design.simulations],
         notes=notes,
     )

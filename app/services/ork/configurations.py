@@ -12,7 +12,7 @@ from app.formats.eng import EngError, parse_eng
 from app.schemas.plan import RocketSource
 
 
-def _container(data: bytes) -> str:
+def container_of(data: bytes) -> str:
     if data[:2] == b"PK":
         return "zip"
     if data[:2] == b"\x1f\x8b":
@@ -41,7 +41,9 @@ def _auto_name(motors: list[fmt.Motor]) -> str:
     return "; ".join(parts) or "no motors"
 
 
-def _configurations(design: fmt.OrkDesign) -> list[tuple[fmt.Configuration, str, list[fmt.Motor]]]:
+def motor_configurations(
+    design: fmt.OrkDesign,
+) -> list[tuple[fmt.Configuration, str, list[fmt.Motor]]]:
     configs = list(design.configurations)
     known = {c.config_id for c in configs}
     for m in design.motors:  # a file whose rocket lists no configurations (old files)
@@ -55,7 +57,7 @@ def _configurations(design: fmt.OrkDesign) -> list[tuple[fmt.Configuration, str,
     return out
 
 
-def _select(
+def select_configuration(
     configs: list[tuple[fmt.Configuration, str, list[fmt.Motor]]], wanted: str | None
 ) -> tuple[fmt.Configuration, str, list[fmt.Motor]] | None:
     if not configs:
@@ -82,7 +84,7 @@ def _select(
     return configs[0]
 
 
-def _simulation(
+def simulation_of(
     design: fmt.OrkDesign, config_id: str | None, notes: list[str]
 ) -> fmt.Simulation | None:
     if config_id is None:

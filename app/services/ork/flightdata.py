@@ -30,7 +30,7 @@ def _at(branch: fmt.Branch, name: str, t: float) -> float | None:
     return float(np.interp(t, times[ok], values[ok]))
 
 
-def _burnout(branch: fmt.Branch | None, notes: list[str]) -> OrkBurnout | None:
+def burnout_of(branch: fmt.Branch | None, notes: list[str]) -> OrkBurnout | None:
     if branch is None:
         return None
     t = branch.event_time("burnout", last=True)
@@ -127,7 +127,7 @@ def drag_curve(
     return curve
 
 
-def _wind(sim: fmt.Simulation, notes: list[str]) -> dict[str, Any] | None:
+def wind_of(sim: fmt.Simulation, notes: list[str]) -> dict[str, Any] | None:
     c = sim.conditions
     used = (c.wind_model or "").lower()
     if c.wind_levels and used and used != "multilevel":
@@ -177,7 +177,7 @@ def _wind(sim: fmt.Simulation, notes: list[str]) -> dict[str, Any] | None:
     }
 
 
-def _stored(
+def stored_simulation(
     sim: fmt.Simulation,
     configs: list[tuple[fmt.Configuration, str, list[fmt.Motor]]],
     selected: bool,

@@ -19,7 +19,7 @@ def _chute_block(device: fmt.RecoveryDevice) -> dict[str, Any]:
     return {"cd_area_m2": round(device.resolved_cd * device.area_m2, 8)}
 
 
-def _recovery(
+def recovery_blocks(
     design: fmt.OrkDesign, config_id: str | None, notes: list[str]
 ) -> tuple[dict[str, Any] | None, dict[str, Any] | None, float | None]:
     drogues: list[fmt.RecoveryDevice] = []
@@ -98,7 +98,7 @@ def _combined(devices: list[fmt.RecoveryDevice], role: str, notes: list[str]) ->
     return {"cd_area_m2": round(total, 8)}
 
 
-def _device(
+def device_entry(
     device: fmt.RecoveryDevice,
     configs: list[tuple[fmt.Configuration, str, list[fmt.Motor]]],
     selected: str | None,

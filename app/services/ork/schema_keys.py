@@ -49,12 +49,12 @@ def split_known(
     return known, unknown
 
 
-def _paths(data: Mapping[str, Any], prefix: str = "") -> list[str]:
+def paths_of(data: Mapping[str, Any], prefix: str = "") -> list[str]:
     out = []
     for key, value in data.items():
         path = f"{prefix}{key}"
         if isinstance(value, Mapping) and key not in {"drogue", "main", "source"}:
-            out += _paths(value, path + ".")
+            out += paths_of(value, path + ".")
         else:
             out.append(path)
     return out
@@ -75,7 +75,7 @@ def _error_path(err: Mapping[str, Any]) -> tuple[list[str], str]:
     return parts, message.removeprefix("Value error, ")
 
 
-def _keep_what_the_plan_takes(
+def keep_what_the_plan_takes(
     known: dict[str, Any], unknown: dict[str, Any], notes: list[str]
 ) -> None:
     """Move out of the fragment each value the plan schema refuses (a 2-fin rocket for
@@ -132,13 +132,13 @@ def _keep_what_the_plan_takes(
             return
 
 
-def _finite_or_error(data: Any, path: str = "") -> None:
+def finite_or_error(data: Any, path: str = "") -> None:
     """A file whose numbers overflow (a length of 1e300 m) is refused, naming the value."""
     if isinstance(data, Mapping):
         for key, value in data.items():
-            _finite_or_error(value, f"{path}.{key}" if path else key)
+            finite_or_error(value, f"{path}.{key}" if path else key)
     elif isinstance(data, list):
         for i, value in enumerate(data):
-            _finite_or_error(value, f"{path}.{i}")
+            finite_or_error(value, f"{path}.{i}")
     elif isinstance(data, float) and not math.isfinite(data):
         raise PlanError.single("file", f"the file's values give {path} = {data} (out of range)")
