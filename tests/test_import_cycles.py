@@ -16,14 +16,6 @@ ROOT = Path(__file__).resolve().parent.parent
 APP = ROOT / "app"
 CHECKED = ("app.physics", "app.schemas", "app.formats", "app.services")
 
-# Cycles outside this clean-up's files, each with the reason it is still there.
-KNOWN: dict[frozenset[str], str] = {
-    frozenset({"app.services.datapack", "app.services.datapack_pdf"}): (
-        "the PDF builder reads the pack's tables and the pack renders the PDF inside its "
-        "functions (the data pack is another lane's file this session)"
-    ),
-}
-
 
 def _name(path: Path) -> str:
     parts = list(path.relative_to(ROOT).with_suffix("").parts)
@@ -96,10 +88,18 @@ def test_no_import_cycle_in_physics_schemas_formats_and_services() -> None:
     graph = _graph()
     assert "app.services.flight" in graph and "app.physics.flight" in graph
     found = cycles(graph)
-    unknown = [sorted(c) for c in found if c not in KNOWN]
-    assert not unknown, unknown
-    stale = [sorted(c) for c in KNOWN if c not in found]
-    assert not stale, f"these cycles are gone: take them out of KNOWN {stale}"
+    assert not [sorted(c) for c in found], [sorted(c) for c in found]
+
+
+def test_the_data_pack_content_drawing_and_files_import_one_way() -> None:
+    """The last known cycle (issue 17): the pack's content (datapack) < its drawing
+    (datapack_pdf) < the files of a stored assessment and the signing (datapack_files)."""
+    graph = _graph()
+    assert "app.services.datapack_pdf" not in graph["app.services.datapack"]
+    assert "app.services.datapack_files" not in graph["app.services.datapack_pdf"]
+    assert {"app.services.datapack", "app.services.datapack_pdf"} <= graph[
+        "app.services.datapack_files"
+    ]
 
 
 def test_the_whole_flight_imports_neither_the_drift_nor_the_ballistic_service() -> None:

@@ -1,14 +1,16 @@
 """The data pack's content, from a stored assessment: its key numbers, wind table, zone
 sizes, findings and warnings in the chosen unit system (app/quantities.py), the site's
 features in local metres, and the signed decision's digest. The drawing of the PDF and the
-zones picture is app/services/datapack_pdf.py.
+zones picture is app/services/datapack_pdf.py; the files of a stored assessment and the
+decision that signs one, app/services/datapack_files.py.
 
 The PDF is a function of the stored assessment, its plan's name, the unit system and the
 program (no creation date is written into it): the same assessment in the same units gives
 the same bytes, so the SHA-256 a signed decision stores (:func:`datapack_sha256`) can be
 checked by downloading ``GET /api/v1/assessments/{id}/datapack.pdf?units=...`` again with the
 same program (a new matplotlib can change the bytes; the record keeps the digest of what was
-signed). A decision is signed on the PDF of the units the page offered (:func:`sign`).
+signed). A decision is signed on the PDF of the units the page offered
+(:func:`app.services.datapack_files.sign`).
 """
 
 from __future__ import annotations
@@ -23,7 +25,7 @@ import numpy as np
 import shapely
 
 from app.quantities import Units, plain_words
-from app.store import AssessmentRow, DecisionRow, Store
+from app.store import AssessmentRow
 from app.units import ALTITUDE_TO_M, SPEED_TO_MS
 
 US = Units("us")
@@ -264,44 +266,3 @@ def close_up_limits_m(row: AssessmentRow) -> tuple[float, float, float, float] |
     lo, hi = xy.min(axis=0), xy.max(axis=0)
     pad = 0.15 * float(max(hi - lo)) + 50.0
     return lo[0] - pad, hi[0] + pad, lo[1] - pad, hi[1] + pad
-
-
-# -- from the store ----------------------------------------------------------------------
-
-
-def pdf_for(store: Store, assessment_id: str, units: Units = US, labels: Labels = None) -> bytes:
-    """The data pack PDF of a stored assessment in ``units`` (NotFound when there is none);
-    ``labels`` names plan paths in its findings (the web passes the form's labels)."""
-    from app.services.datapack_pdf import render_pdf
-    from app.services.plans import require_assessment, require_plan
-
-    row = require_assessment(store, assessment_id)
-    plan = require_plan(store, row.plan_id)
-    return render_pdf(row, plan.name, units, labels)
-
-
-def png_for(store: Store, assessment_id: str, units: Units = US) -> bytes:
-    from app.services.datapack_pdf import zones_png
-    from app.services.plans import require_assessment
-
-    return zones_png(require_assessment(store, assessment_id), units=units)
-
-
-def sign(
-    store: Store,
-    assessment_id: str,
-    status: str,
-    name: str,
-    role: str,
-    note: str,
-    supersedes: str | None = None,
-    units: Units = US,
-    labels: Labels = None,
-) -> DecisionRow:
-    """Record a decision with the SHA-256 of the data pack PDF it signs: the PDF in
-    ``units`` with ``labels``, the one the page offered (made first: an unknown assessment
-    is NotFound before anything is written)."""
-    digest = datapack_sha256(pdf_for(store, assessment_id, units, labels))
-    return store.add_decision(
-        assessment_id, status, name, role, note, supersedes, datapack_sha256=digest
-    )

@@ -22,7 +22,7 @@ from app import jsonsafe
 from app.errors import FieldError, NotFound, PlanError, field_errors_from_pydantic, validate
 from app.schemas.plan import Plan, Wind
 from app.schemas.store import AssessmentIn, DecisionIn
-from app.services import datapack as datapack_service
+from app.services import datapack_files as datapack_service
 from app.services import descent_wind
 from app.services import landings as landings_service
 from app.services import plans as service

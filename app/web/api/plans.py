@@ -29,7 +29,7 @@ from app.schemas.store import (
     SiteIn,
     SiteOut,
 )
-from app.services import assess, error_profiles
+from app.services import assess, datapack_files, error_profiles
 from app.services import datapack as datapack_service
 from app.services import plans as service
 from app.store import AssessmentRow, Conflict, RocketRow, SiteRow, Store, canonical_json
@@ -225,7 +225,7 @@ def record_decision(
     the PDF in ``?units=`` (default RSO_UNITS), as ``GET .../datapack.pdf?units=`` gives it."""
     try:
         # The data pack PDF is made and its SHA-256 stored with the decision.
-        row = datapack_service.sign(
+        row = datapack_files.sign(
             store,
             assessment_id,
             body.status,
@@ -256,7 +256,7 @@ def datapack_pdf(
     in the same units gives the same bytes: compare their SHA-256 with a decision's
     ``datapack_sha256``."""
     # The form's labels for plan paths, as the pages say them (the sign-off uses the same).
-    pdf = datapack_service.pdf_for(
+    pdf = datapack_files.pdf_for(
         store, assessment_id, _pack_units(units, settings), forms.in_form_words
     )
     return Response(
@@ -279,7 +279,7 @@ def zones_picture(
 ) -> Response:
     """The zones picture of the data pack (zones, landing scatter, named site features,
     north arrow, wind arrows aloft), drawn by the server; axes and labels in ``?units=``."""
-    picture = datapack_service.png_for(store, assessment_id, _pack_units(units, settings))
+    picture = datapack_files.png_for(store, assessment_id, _pack_units(units, settings))
     return Response(picture, media_type="image/png")
 
 
