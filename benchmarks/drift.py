@@ -36,8 +36,7 @@ from app.services.convert import (
     flight_from_plan,
     wind_profile_from_plan,
 )
-
-FT = 0.3048
+from app.units import FT
 
 
 def raw_normal_seconds(count: int, dtype: type[np.floating] = np.float32, seed: int = 99) -> float:

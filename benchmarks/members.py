@@ -34,8 +34,7 @@ from app.services.convert import (
     flight_from_plan,
     wind_profile_from_plan,
 )
-
-FT = 0.3048
+from app.units import FT
 
 
 def perturbed(profile: WindProfile, count: int, seed: int = 4) -> list[WindProfile]:

@@ -22,8 +22,13 @@ def test_the_units_are_the_exact_definitions() -> None:
     assert units.MASS_TO_KG == {"kg": 1.0, "lb": units.LB}
 
 
-def test_no_module_or_template_defines_a_unit_again() -> None:
-    sources = [*sorted((ROOT / "app").glob("**/*.py")), *sorted((ROOT / "templates").glob("*"))]
+def test_no_module_template_or_benchmark_defines_a_unit_again() -> None:
+    sources = [
+        *sorted((ROOT / "app").glob("**/*.py")),
+        *sorted((ROOT / "templates").glob("*")),
+        *sorted((ROOT / "benchmarks").glob("**/*.py")),
+    ]
+    assert any(path.parent.name == "benchmarks" for path in sources)
     found = [
         f"{path.relative_to(ROOT)}:{number}: {line.strip()}"
         for path in sources
