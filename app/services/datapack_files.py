@@ -8,6 +8,7 @@ for, not at every start of the app."""
 from __future__ import annotations
 
 from app.quantities import Units
+from app.schemas.store import DecisionIn
 from app.services.datapack import US, Labels, datapack_sha256
 from app.services.plans import require_assessment, require_plan
 from app.store import DecisionRow, Store
@@ -34,18 +35,15 @@ def png_for(store: Store, assessment_id: str, units: Units = US) -> bytes:
 def sign(
     store: Store,
     assessment_id: str,
-    status: str,
-    name: str,
-    role: str,
-    note: str,
-    supersedes: str | None = None,
+    decision: DecisionIn,
     units: Units = US,
     labels: Labels = None,
 ) -> DecisionRow:
-    """Record a decision with the SHA-256 of the data pack PDF it signs: the PDF in
+    """Record ``decision`` with the SHA-256 of the data pack PDF it signs: the PDF in
     ``units`` with ``labels``, the one the page offered (made first: an unknown assessment
     is NotFound before anything is written)."""
     digest = datapack_sha256(pdf_for(store, assessment_id, units, labels))
+    d = decision
     return store.add_decision(
-        assessment_id, status, name, role, note, supersedes, datapack_sha256=digest
+        assessment_id, d.status, d.name, d.role, d.note, d.supersedes, datapack_sha256=digest
     )

@@ -33,6 +33,7 @@ from urllib.parse import quote
 from fastapi import APIRouter, Depends, FastAPI, Request, Response
 from fastapi.concurrency import run_in_threadpool
 from fastapi.responses import HTMLResponse, JSONResponse, RedirectResponse
+from starlette.datastructures import FormData
 
 from app.config import Settings
 from app.store import Store
@@ -186,6 +187,14 @@ def check_page_write(request: Request, form: Any, *, login: bool = True) -> None
         raise CsrfRejected("the form's CSRF token is missing or wrong; reload the page")
     if login and token_required(_settings(request)) and not session_valid(request):
         raise LoginRequired(request.url.path)
+
+
+async def page_form(request: Request, *, login: bool = True) -> FormData:
+    """The body of a page form's POST, checked by :func:`check_page_write` before anything
+    reads it: the head of every page route that writes or computes."""
+    form = await request.form()
+    check_page_write(request, form, login=login)
+    return form
 
 
 def require_api_write(request: Request) -> None:
@@ -387,8 +396,7 @@ def login_json(request: Request) -> dict[str, Any]:
 
 @router.post("/login", response_model=None)
 async def login(request: Request) -> Response:
-    form = await request.form()
-    check_page_write(request, form, login=False)
+    form = await page_form(request, login=False)
     settings = _settings(request)
     target = _safe_next(form.get("next"))
     if not token_required(settings):
@@ -418,8 +426,7 @@ async def login(request: Request) -> Response:
 
 @router.post("/logout", response_model=None)
 async def logout(request: Request) -> Response:
-    form = await request.form()
-    check_page_write(request, form, login=False)
+    await page_form(request, login=False)
     cookie = request.cookies.get(SESSION_COOKIE)
     if cookie:
         # The server forgets the session: a copy of the cookie is worth nothing now.

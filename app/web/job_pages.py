@@ -13,7 +13,7 @@ from starlette.concurrency import run_in_threadpool
 
 from app.errors import NotFound
 from app.store import Store
-from app.web.auth import check_page_write
+from app.web.auth import page_form
 
 
 async def cancel_and_return(
@@ -21,8 +21,7 @@ async def cancel_and_return(
 ) -> RedirectResponse:
     """Cancel ``job_id`` from its page's form and go ``back`` (303); NotFound (the 404
     page) when there is no such job."""
-    form = await request.form()
-    check_page_write(request, form)
+    await page_form(request)
     if await run_in_threadpool(store.cancel_job, job_id) is None:
         raise NotFound(f"no job {job_id}")
     return RedirectResponse(back, 303)

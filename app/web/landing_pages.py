@@ -24,7 +24,7 @@ from app.services import landings as landings_service
 from app.services import plans as service
 from app.store import Store
 from app.web import unitsys
-from app.web.auth import check_page_write, render_form_page
+from app.web.auth import page_form, render_form_page
 from app.web.deps import SettingsDep, StoreDep
 from app.web.plan_pages import form_text, render_plan_page
 from app.web.respond import respond
@@ -47,8 +47,7 @@ async def landing_form(
     assessment_id: str, request: Request, store: StoreDep, settings: SettingsDep
 ) -> Response:
     """The plan page's landing form: a GPS file, or lat/lon, or east/north (issue 13)."""
-    form = await request.form()
-    check_page_write(request, form)
+    form = await page_form(request)
     row = await run_in_threadpool(service.require_assessment, store, assessment_id)
     keys = ("lat", "lon", "east_m", "north_m", "source", "supersedes", "landing_note")
     echo = {k: form_text(form, k) for k in keys} | {"landing_on": assessment_id}
@@ -146,8 +145,7 @@ def calibration_page(request: Request, store: StoreDep) -> Response:
 async def save_profile_form(request: Request, store: StoreDep) -> Response:
     """The calibration page's form: save the flights' fit (the factors as shown, or as the
     RSO typed them) as a named error profile, then show it in the list."""
-    form = await request.form()
-    check_page_write(request, form)
+    form = await page_form(request)
     echo = {k: form_text(form, k) for k in PROFILE_FIELDS}
     query = {k: echo[k] for k in ("site", "from", "to") if echo[k]}
     body: dict[str, Any] = {k: v for k, v in echo.items() if v}

@@ -28,7 +28,7 @@ from app.services import plans as service
 from app.services import tiles as tiles_service
 from app.store import Store
 from app.web import datetimes
-from app.web.auth import ApiWrite, check_page_write, render_form_page
+from app.web.auth import ApiWrite, page_form, render_form_page
 from app.web.deps import RunnerDep, SettingsDep, StoreDep, check_sample_cap, motors_for
 from app.web.respond import respond
 from app.web.templating import render
@@ -61,8 +61,7 @@ def _refused(request: Request, title: str, message: str, exc: PlanError) -> Resp
 async def save_results(
     request: Request, store: StoreDep, runner: RunnerDep, settings: SettingsDep
 ) -> Response:
-    form = await request.form()
-    check_page_write(request, form)
+    form = await page_form(request)
     try:
         plan = _results_plan(form, "no plan was sent: save from a results page")
         name = _text(form.get("name")) or service.default_plan_name(plan)
@@ -203,8 +202,7 @@ async def window_from_results(request: Request) -> Response:
     click from the results; nothing runs until the RSO picks the hours and submits)."""
     from app.web.wind_pages import render_wind_page as wind_page
 
-    form = await request.form()
-    check_page_write(request, form, login=False)
+    form = await page_form(request, login=False)
     try:
         plan = _results_plan(form, "no plan was sent: open this from a results page")
     except PlanError as exc:

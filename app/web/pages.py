@@ -35,7 +35,7 @@ from app.services import tiles as tiles_service
 from app.services import wind as wind_service
 from app.web import forms, unitsys
 from app.web.api.assess import zones_response, zones_text
-from app.web.auth import check_page_write, render_form_page
+from app.web.auth import page_form, render_form_page
 from app.web.deps import RunnerDep, SettingsDep, check_sample_cap, motor_lookup, profiled
 from app.web.middleware import CONTENT_SECURITY_POLICY
 from app.web.respond import respond, wants_json
@@ -169,9 +169,8 @@ class _Invalid(Exception):
 
 async def _plan_from_request(request: Request) -> tuple[Plan, dict[str, str]]:
     """The plan of a submitted form, or of a results page's hidden ``plan_json`` field."""
-    form = await request.form()
     # The page's CSRF token: no other web page can make this laptop compute.
-    check_page_write(request, form, login=False)
+    form = await page_form(request, login=False)
     text = form.get("plan_json")
     if isinstance(text, str):
         plan = plan_from_json_text(text)
@@ -282,8 +281,7 @@ async def assess_page_json(request: Request, settings: SettingsDep, runner: Runn
 
 async def _plan_from_hidden_field(request: Request) -> Plan:
     """The plan a results page carries in its hidden ``plan_json`` field."""
-    form = await request.form()
-    check_page_write(request, form, login=False)
+    form = await page_form(request, login=False)
     text = form.get("plan_json")
     return plan_from_json_text(text if isinstance(text, str) else "")
 
@@ -304,8 +302,7 @@ async def form_read_wind(request: Request, runner: RunnerDep) -> Response:
     The rest of the form comes back as typed; nothing is assessed. JSON twin (``Accept``):
     the ``wind`` block, as ``POST /api/v1/wind/parse`` answers.
     """
-    form = await request.form()
-    check_page_write(request, form, login=False)
+    form = await page_form(request, login=False)
     values, _uploads, _errors = await read_form(form)
     rows = forms.wind_rows_in(values)
     moment = forms.parse_time(values.get("flight_launch_time", ""))
@@ -349,8 +346,7 @@ async def form_read_ork(request: Request, settings: SettingsDep) -> Response:
     """Read an OpenRocket file into the form: every field the file gives is filled and
     marked, the notes listed; the rest of the form comes back as typed. Nothing is
     assessed or stored. JSON twin (``Accept``): the answer of ``POST /api/v1/ork/parse``."""
-    form = await request.form()
-    check_page_write(request, form, login=False)
+    form = await page_form(request, login=False)
     values, _uploads, _errors = await read_form(form)
     rows = forms.wind_rows_in(values)
     upload = form.get("ork_file")

@@ -29,7 +29,7 @@ from app.services import plans as service
 from app.services import wind as wind_service
 from app.store import Conflict, PlanRow, Store
 from app.web import datapack_page, datetimes, forms, unitsys
-from app.web.auth import PageLogin, check_page_write, render_form_page
+from app.web.auth import PageLogin, page_form, render_form_page
 from app.web.datapack_page import page_or_404
 from app.web.deps import RunnerDep, SettingsDep, StoreDep, check_sample_cap, motors_for, profiled
 from app.web.respond import respond
@@ -104,8 +104,7 @@ def plans_page(request: Request, store: StoreDep) -> Response:
 @router.post("/plans", response_class=HTMLResponse, dependencies=[PageLogin])
 async def save_plan_form(request: Request, store: StoreDep) -> Response:
     """Save a plan from a page: a ``plan`` (or ``plan_json``) field with its JSON."""
-    form = await request.form()
-    check_page_write(request, form)
+    form = await page_form(request)
     try:
         plan = _plan_from_form(form)
         name = form_text(form, "name") or service.default_plan_name(plan)
@@ -119,8 +118,7 @@ async def save_plan_form(request: Request, store: StoreDep) -> Response:
 
 @router.post("/plans/import", response_class=HTMLResponse, dependencies=[PageLogin])
 async def import_plan_form(request: Request, store: StoreDep, settings: SettingsDep) -> Response:
-    form = await request.form()
-    check_page_write(request, form)
+    form = await page_form(request)
     upload = form.get("file")
     try:
         if not isinstance(upload, UploadFile):
@@ -218,8 +216,7 @@ def _wind_from_form(form: FormData) -> Wind:
 async def assess_form(
     plan_id: str, request: Request, store: StoreDep, runner: RunnerDep, settings: SettingsDep
 ) -> Response:
-    form = await request.form()
-    check_page_write(request, form)
+    form = await page_form(request)
     saved: PlanRow = await run_in_threadpool(service.require_plan, store, plan_id)
     echo = {k: form_text(form, k) for k in ("wind_format", "wind_text", "station", "launch_time")}
     try:
@@ -244,8 +241,7 @@ async def assess_form(
 async def decide_form(
     assessment_id: str, request: Request, store: StoreDep, settings: SettingsDep
 ) -> Response:
-    form = await request.form()
-    check_page_write(request, form)
+    form = await page_form(request)
     row = await run_in_threadpool(service.require_assessment, store, assessment_id)
     status = form_text(form, "status")
     name, role, note = form_text(form, "name"), form_text(form, "role"), form_text(form, "note")
@@ -274,11 +270,7 @@ async def decide_form(
                 datapack_service.sign,
                 store,
                 assessment_id,
-                decision.status,
-                decision.name,
-                decision.role,
-                decision.note,
-                decision.supersedes,
+                decision,
                 units,
                 forms.in_form_words,
             )

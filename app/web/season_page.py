@@ -23,7 +23,7 @@ from app.formats.archive import Archive
 from app.schemas.plan import Plan
 from app.services import archives, season
 from app.web import unitsys
-from app.web.auth import check_page_write, render_form_page
+from app.web.auth import page_form, render_form_page
 from app.web.deps import SettingsDep, StoreDep, check_sample_cap
 from app.web.job_pages import cancel_and_return
 from app.web.results import features_local
@@ -217,8 +217,7 @@ async def _archive_of(form: Any, settings: Settings) -> tuple[Archive, str]:
 
 @router.post("/season", response_class=HTMLResponse)
 async def season_submit(request: Request, store: StoreDep, settings: SettingsDep) -> Response:
-    form = await request.form()
-    check_page_write(request, form)
+    form = await page_form(request)
     try:
         plan_text = form.get("plan")
         if not isinstance(plan_text, str) or not plan_text.strip():

@@ -24,7 +24,7 @@ from app.services import tiles as tiles_service
 from app.services.tiles_area import DEFAULT_MARGIN_M, Target, target_for
 from app.store import Store
 from app.web.api.season import job_out
-from app.web.auth import ApiWrite, check_page_write, render_form_page
+from app.web.auth import ApiWrite, page_form, render_form_page
 from app.web.deps import SettingsDep, StoreDep
 from app.web.job_pages import cancel_and_return
 from app.web.tile_jobs import TileJobs
@@ -161,8 +161,7 @@ def prepare_page(request: Request, store: StoreDep, settings: SettingsDep) -> Re
 
 @router.post("/tiles/prepare", response_class=HTMLResponse, include_in_schema=False)
 async def prepare_submit(request: Request, store: StoreDep, settings: SettingsDep) -> Response:
-    form = await request.form()
-    check_page_write(request, form)
+    form = await page_form(request)
     target: Target | None = None
     try:
         target = await run_in_threadpool(_target_from, settings, store, form)

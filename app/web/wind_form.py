@@ -27,7 +27,7 @@ from app.errors import FieldError, PlanError, validate
 from app.examples import example_plan
 from app.schemas.plan import Wind
 from app.web import forms, unitsys
-from app.web.auth import check_page_write
+from app.web.auth import page_form
 from app.web.pages import read_form, render_error_page, render_plan_form
 
 router = APIRouter(include_in_schema=False)
@@ -56,8 +56,7 @@ def kept_values(text: str) -> dict[str, str] | None:
 
 @router.post("/form/from-wind", response_class=HTMLResponse)
 async def form_from_wind(request: Request) -> Response:
-    form = await request.form()
-    check_page_write(request, form, login=False)
+    form = await page_form(request, login=False)
     try:
         text = form.get("wind_json")
         if not isinstance(text, str) or not text.strip():
@@ -83,8 +82,7 @@ async def form_from_wind(request: Request) -> Response:
 @router.post("/form/units", response_class=HTMLResponse)
 async def form_in_units(request: Request) -> Response:
     """The typed form in the system of ``units_to`` (us or metric), numbers converted."""
-    form = await request.form()
-    check_page_write(request, form, login=False)
+    form = await page_form(request, login=False)
     values, _uploads, _errors = await read_form(form)
     target = values.pop("units_to", "")
     if target not in unitsys.SYSTEMS:

@@ -30,7 +30,7 @@ from app.units import MPH
 from app.web import datetimes, unitsys
 from app.web.api.wind import ForecastAnswer, forecast_transport, read_upload
 from app.web.api.window import assess_hours, forecast_hours, sky_hours
-from app.web.auth import check_page_write, render_form_page
+from app.web.auth import page_form, render_form_page
 from app.web.deps import RunnerDep, SettingsDep, StoreDep, check_sample_cap, motor_lookup, profiled
 from app.web.respond import respond, wants_json
 from app.web.results import features_local
@@ -334,8 +334,7 @@ def _saved_plans(store: Store, limit: int = 10) -> list[dict[str, str]]:
 
 @router.post("/wind", response_class=Response)
 async def wind_parse_form(request: Request, settings: SettingsDep, store: StoreDep) -> Response:
-    form = await request.form()
-    check_page_write(request, form, login=False)
+    form = await page_form(request, login=False)
     echo = {k: _text(form, k) for k in ("format", "text", "station", "date")}
     try:
         uploaded = await _upload_text(form, settings.max_upload_bytes)
@@ -366,8 +365,7 @@ async def metar_form(request: Request, settings: SettingsDep) -> Response:
     POST /api/v1/weather/metar answers; an unreadable group is marked on the paste box."""
     from app.services import sky as sky_service
 
-    form = await request.form()
-    check_page_write(request, form, login=False)
+    form = await page_form(request, login=False)
     echo = {k: _text(form, k) for k in ("metar_text", "metar_time")}
     echo["format"] = "f214"
     try:
@@ -401,8 +399,7 @@ def _plan_from(form: FormData) -> Plan:
 
 @router.post("/window", response_class=Response)
 async def window_form(request: Request, settings: SettingsDep, runner: RunnerDep) -> Response:
-    form = await request.form()
-    check_page_write(request, form, login=False)
+    form = await page_form(request, login=False)
     echo = {k: _text(form, k) for k in ("plan", "source", "date", "hours", "models", "ensemble")}
     try:
         plan = profiled(request, _plan_from(form))

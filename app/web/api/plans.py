@@ -228,11 +228,7 @@ def record_decision(
         row = datapack_files.sign(
             store,
             assessment_id,
-            body.status,
-            body.name,
-            body.role,
-            body.note,
-            body.supersedes,
+            body,
             units=_pack_units(units, settings),
             labels=forms.in_form_words,
         )

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 from datetime import date as Date
 from datetime import datetime
-from functools import partial
 from typing import Annotated, Any, Literal
 
 import httpx
@@ -157,16 +156,13 @@ def fetch_forecast(
 
     ``models``: one member per model; ``ensemble``: the ensemble API's control and members
     (``settings.ensemble_url``); see docs/ensembles.md."""
-    if body.ensemble is not None:
-        fetch = partial(
-            forecast.fetch_ensemble_day, ensemble=body.ensemble, base_url=settings.ensemble_url
-        )
-    else:
-        fetch = partial(forecast.fetch_day, base_url=settings.forecast_url, models=body.models)
-    hours = fetch(
+    hours = forecast.fetch_day(
         body.lat,
         body.lon,
         body.date,
+        base_url=settings.forecast_url if body.ensemble is None else settings.ensemble_url,
+        models=body.models,
+        ensemble=body.ensemble,
         timeout_s=settings.forecast_timeout_s,
         top_m_amsl=body.top_m_amsl,
         elevation_m=body.elevation_m,
