@@ -26,9 +26,9 @@ from app.services import plans as service
 from app.store import Store
 from app.units import FT
 from app.web import unitsys
-from app.web.auth import check_page_write, render_form_page
+from app.web.auth import page_form, render_form_page
 from app.web.deps import SettingsDep, StoreDep
-from app.web.plan_pages import _plan_page, _text
+from app.web.plan_pages import form_text, render_plan_page
 from app.web.respond import respond
 
 router = APIRouter(tags=["pages"])
@@ -63,11 +63,10 @@ async def landing_form(
     assessment_id: str, request: Request, store: StoreDep, settings: SettingsDep
 ) -> Response:
     """The plan page's landing form: a GPS file, or lat/lon, or east/north (issue 13)."""
-    form = await request.form()
-    check_page_write(request, form)
+    form = await page_form(request)
     row = await run_in_threadpool(service.require_assessment, store, assessment_id)
     keys = ("lat", "lon", "east", "north", "length_unit", "source", "supersedes", "landing_note")
-    echo = {k: _text(form, k) for k in keys} | {"landing_on": assessment_id}
+    echo = {k: form_text(form, k) for k in keys} | {"landing_on": assessment_id}
     upload = form.get("file")
     try:
         if isinstance(upload, UploadFile) and upload.filename:
@@ -89,7 +88,7 @@ async def landing_form(
             for name in ("east", "north"):
                 # typed in the form's unit (ft on a US page), or a script's metres
                 metres = typed_length_m(
-                    name, echo[name], echo["length_unit"], _text(form, f"{name}_m"), signed=True
+                    name, echo[name], echo["length_unit"], form_text(form, f"{name}_m"), signed=True
                 )
                 if metres is not None:
                     body[f"{name}_m"] = metres
@@ -100,7 +99,7 @@ async def landing_form(
             await run_in_threadpool(landings_service.record_landing, store, assessment_id, landing)
     except PlanError as exc:
         errors = [_in_form_words(e) for e in exc.errors]
-        return _plan_page(request, store, row.plan_id, errors, 422, echo)
+        return render_plan_page(request, store, row.plan_id, errors, 422, echo)
     return RedirectResponse(f"/plans/{row.plan_id}#landings", 303)
 
 
@@ -222,9 +221,8 @@ def _fail(field: str, message: str) -> None:
 async def save_profile_form(request: Request, store: StoreDep) -> Response:
     """The calibration page's form: save the flights' fit (the factors as shown, or as the
     RSO typed them) as a named error profile, then show it in the list."""
-    form = await request.form()
-    check_page_write(request, form)
-    echo = {k: _text(form, k) for k in PROFILE_FIELDS}
+    form = await page_form(request)
+    echo = {k: form_text(form, k) for k in PROFILE_FIELDS}
     query = {k: echo[k] for k in ("site", "from", "to") if echo[k]}
     body: dict[str, Any] = {
         k: v for k, v in echo.items() if v and k not in ("correlation_length", "length_unit")
@@ -233,7 +231,7 @@ async def save_profile_form(request: Request, store: StoreDep) -> Response:
         if key in body:
             body[key] = _number_or_text(body[key])
     try:
-        length_m = _correlation_length_m(echo, _text(form, "correlation_length_m"))
+        length_m = _correlation_length_m(echo, form_text(form, "correlation_length_m"))
         if length_m is not None:
             body["correlation_length_m"] = length_m
         profile = validate(ErrorProfileIn, body)

@@ -35,7 +35,7 @@ from app.services import tiles as tiles_service
 from app.services import wind as wind_service
 from app.web import forms, unitsys
 from app.web.api.assess import zones_response, zones_text
-from app.web.auth import check_page_write, render_form_page
+from app.web.auth import page_form, render_form_page
 from app.web.deps import RunnerDep, SettingsDep, check_sample_cap, motor_lookup, profiled
 from app.web.middleware import CONTENT_SECURITY_POLICY
 from app.web.respond import respond, wants_json
@@ -57,7 +57,7 @@ MAP_PAGE_CSP = "; ".join(
 )
 
 
-def _form_page(
+def render_plan_form(
     request: Request,
     state: forms.FormState,
     status_code: int = 200,
@@ -126,7 +126,7 @@ async def form_page(request: Request) -> Response:
         words, meaning = STATUS_WORDS[decision["status"]]
         example = {"decision": decision, "words": words, "meaning": meaning}
         state = forms.form_from_plan(twin["plan"], unitsys.for_request(request).system)
-        return _form_page(request, state, example=example)
+        return render_plan_form(request, state, example=example)
 
     return respond(request, twin, page, twin="/index.json")
 
@@ -169,9 +169,8 @@ class _Invalid(Exception):
 
 async def _plan_from_request(request: Request) -> tuple[Plan, dict[str, str]]:
     """The plan of a submitted form, or of a results page's hidden ``plan_json`` field."""
-    form = await request.form()
     # The page's CSRF token: no other web page can make this laptop compute.
-    check_page_write(request, form, login=False)
+    form = await page_form(request, login=False)
     text = form.get("plan_json")
     if isinstance(text, str):
         plan = plan_from_json_text(text)
@@ -199,7 +198,7 @@ def plan_from_json_text(text: str) -> Plan:
     return validate(Plan, jsonsafe.loads(text, "plan_json"))
 
 
-def _error_page(
+def render_error_page(
     request: Request, status_code: int, title: str, message: str | list[FieldError]
 ) -> HTMLResponse:
     errors = message if isinstance(message, list) else []
@@ -229,7 +228,7 @@ async def _assess(request: Request, settings: SettingsDep, runner: RunnerDep) ->
     except _Invalid as exc:
         state = exc.state
         return respond(
-            request, error_body(exc.errors), lambda: _form_page(request, state, 422), 422
+            request, error_body(exc.errors), lambda: render_plan_form(request, state, 422), 422
         )
     except PlanError as exc:
         errors = exc.errors
@@ -237,19 +236,21 @@ async def _assess(request: Request, settings: SettingsDep, runner: RunnerDep) ->
             return respond(
                 request,
                 error_body(errors),
-                lambda: _error_page(request, 422, "No plan to assess", errors),
+                lambda: render_error_page(request, 422, "No plan to assess", errors),
                 422,
             )
         marked = forms.state_for_plan_error(values, exc)
-        return respond(request, error_body(errors), lambda: _form_page(request, marked, 422), 422)
+        return respond(
+            request, error_body(errors), lambda: render_plan_form(request, marked, 422), 422
+        )
     except Busy:
         if wants_json(request):
             raise
-        return _error_page(request, 503, "Busy", "The server is busy; try again in a moment.")
+        return render_error_page(request, 503, "Busy", "The server is busy; try again in a moment.")
     except TimedOut as exc:
         if wants_json(request):
             raise
-        return _error_page(request, 504, "Too slow", f"{exc}. Try fewer samples.")
+        return render_error_page(request, 504, "Too slow", f"{exc}. Try fewer samples.")
     # The unit system of the page (the answer stays SI): a switch just pressed on the
     # results page (its ``units`` field), else the browser's cookie, else RSO_UNITS.
     choice = (await request.form()).get("units")
@@ -280,8 +281,7 @@ async def assess_page_json(request: Request, settings: SettingsDep, runner: Runn
 
 async def _plan_from_hidden_field(request: Request) -> Plan:
     """The plan a results page carries in its hidden ``plan_json`` field."""
-    form = await request.form()
-    check_page_write(request, form, login=False)
+    form = await page_form(request, login=False)
     text = form.get("plan_json")
     return plan_from_json_text(text if isinstance(text, str) else "")
 
@@ -302,8 +302,7 @@ async def form_read_wind(request: Request, runner: RunnerDep) -> Response:
     The rest of the form comes back as typed; nothing is assessed. JSON twin (``Accept``):
     the ``wind`` block, as ``POST /api/v1/wind/parse`` answers.
     """
-    form = await request.form()
-    check_page_write(request, form, login=False)
+    form = await page_form(request, login=False)
     values, _uploads, _errors = await read_form(form)
     rows = forms.wind_rows_in(values)
     moment = forms.parse_time(values.get("flight_launch_time", ""))
@@ -327,14 +326,14 @@ async def form_read_wind(request: Request, runner: RunnerDep) -> Response:
             name = _WIND_TEXT_FIELDS.get(err.field.split(".")[0], "wind_text")
             state.add_error(name, err.message)
         return respond(
-            request, error_body(exc.errors), lambda: _form_page(request, state, 422), 422
+            request, error_body(exc.errors), lambda: render_plan_form(request, state, 422), 422
         )
 
     def page() -> Response:
         state = forms.with_wind(values, wind.model_dump(mode="json", exclude_none=True))
         state.notes = [f"Read {len(wind.levels)} levels into the table: check them, then Assess."]
         state.notes += list(getattr(wind, "notes", []) or [])
-        return _form_page(request, state)
+        return render_plan_form(request, state)
 
     return respond(request, wind.model_dump(mode="json"), page)
 
@@ -347,8 +346,7 @@ async def form_read_ork(request: Request, settings: SettingsDep) -> Response:
     """Read an OpenRocket file into the form: every field the file gives is filled and
     marked, the notes listed; the rest of the form comes back as typed. Nothing is
     assessed or stored. JSON twin (``Accept``): the answer of ``POST /api/v1/ork/parse``."""
-    form = await request.form()
-    check_page_write(request, form, login=False)
+    form = await page_form(request, login=False)
     values, _uploads, _errors = await read_form(form)
     rows = forms.wind_rows_in(values)
     upload = form.get("ork_file")
@@ -373,7 +371,7 @@ async def form_read_ork(request: Request, settings: SettingsDep) -> Response:
         state = forms.state_with_errors(values, rows, [])
         for err in exc.errors:
             state.add_error(_ORK_FIELDS.get(err.field, "ork_file"), err.message)
-        return _form_page(request, state, status)
+        return render_plan_form(request, state, status)
     if wants_json(request):
         return JSONResponse(answer.model_dump(mode="json"))
     state = forms.with_ork(values, answer.plan, answer.not_in_plan)
@@ -392,7 +390,7 @@ async def form_read_ork(request: Request, settings: SettingsDep) -> Response:
             "The file's simulation wind is not put in the wind table: give the day's wind."
         )
     state.ork_notes += answer.notes
-    return _form_page(request, state)
+    return render_plan_form(request, state)
 
 
 @router.post("/edit", response_class=HTMLResponse, include_in_schema=False)
@@ -403,12 +401,12 @@ async def edit_page(request: Request) -> Response:
     except PlanError as exc:
         if wants_json(request):
             raise
-        return _error_page(request, 422, "No plan to edit", exc.errors)
+        return render_error_page(request, 422, "No plan to edit", exc.errors)
     data = {"plan": plan.model_dump(mode="json", exclude_none=True)}
     return respond(
         request,
         data,
-        lambda: _form_page(
+        lambda: render_plan_form(
             request,
             forms.form_from_plan(plan.model_dump(mode="json"), unitsys.for_request(request).system),
         ),
@@ -426,7 +424,7 @@ async def zones_file(
         check_sample_cap(plan, settings)
         text = await runner.run(zones_text, plan, fmt, motor_lookup(request, plan))
     except PlanError as exc:
-        return _error_page(request, 422, f"No zones file ({fmt})", exc.errors)
+        return render_error_page(request, 422, f"No zones file ({fmt})", exc.errors)
     return zones_response(text, fmt)
 
 
@@ -438,7 +436,7 @@ async def map_page(request: Request, settings: SettingsDep, runner: RunnerDep) -
     except PlanError as exc:
         if wants_json(request):
             raise
-        return _error_page(request, 422, "No map", exc.errors)
+        return render_error_page(request, 422, "No map", exc.errors)
 
     # Uploaded offline tiles (app/services/tiles.py) are drawn instead of OpenStreetMap's.
     offline = tiles_service.current_info(settings.db_path)

@@ -30,7 +30,7 @@ from app.units import MPH
 from app.web import datetimes, unitsys
 from app.web.api.wind import ForecastAnswer, forecast_transport, read_upload
 from app.web.api.window import assess_hours, forecast_hours, sky_hours
-from app.web.auth import check_page_write, render_form_page
+from app.web.auth import page_form, render_form_page
 from app.web.deps import RunnerDep, SettingsDep, StoreDep, check_sample_cap, motor_lookup, profiled
 from app.web.respond import respond, wants_json
 from app.web.results import features_local
@@ -295,7 +295,7 @@ def _kept(response: Response, form: FormData, units: Units) -> Response:
     return response
 
 
-def _page(
+def render_wind_page(
     request: Request,
     name: str,
     data: dict[str, Any],
@@ -323,7 +323,7 @@ def _page(
 
 @router.get("/wind", response_class=Response)
 def wind_page(request: Request) -> Response:
-    return _page(request, "wind_parse.html", parse_page_data(), {"format": "f214"})
+    return render_wind_page(request, "wind_parse.html", parse_page_data(), {"format": "f214"})
 
 
 def _saved_plans(store: Store, limit: int = 10) -> list[dict[str, str]]:
@@ -334,8 +334,7 @@ def _saved_plans(store: Store, limit: int = 10) -> list[dict[str, str]]:
 
 @router.post("/wind", response_class=Response)
 async def wind_parse_form(request: Request, settings: SettingsDep, store: StoreDep) -> Response:
-    form = await request.form()
-    check_page_write(request, form, login=False)
+    form = await page_form(request, login=False)
     echo = {k: _text(form, k) for k in ("format", "text", "station", "date")}
     try:
         uploaded = await _upload_text(form, settings.max_upload_bytes)
@@ -349,12 +348,12 @@ async def wind_parse_form(request: Request, settings: SettingsDep, store: StoreD
             reference_date=_date(form, "date"),
         )
     except PlanError as exc:
-        return _page(request, "wind_parse.html", parse_page_data(), echo, exc.errors)
+        return render_wind_page(request, "wind_parse.html", parse_page_data(), echo, exc.errors)
     data = parse_page_data(wind)
     if not wants_json(request):
         data["saved_plans"] = await run_in_threadpool(_saved_plans, store)
     units = _units(request, form, settings)
-    return _kept(_page(request, "wind_parse.html", data, echo, units=units), form, units)
+    return _kept(render_wind_page(request, "wind_parse.html", data, echo, units=units), form, units)
 
 
 # -- the sky: a METAR or TAF read back (issue 19) -------------------------------------------
@@ -366,8 +365,7 @@ async def metar_form(request: Request, settings: SettingsDep) -> Response:
     POST /api/v1/weather/metar answers; an unreadable group is marked on the paste box."""
     from app.services import sky as sky_service
 
-    form = await request.form()
-    check_page_write(request, form, login=False)
+    form = await page_form(request, login=False)
     echo = {k: _text(form, k) for k in ("metar_text", "metar_time")}
     echo["format"] = "f214"
     try:
@@ -377,10 +375,10 @@ async def metar_form(request: Request, settings: SettingsDep) -> Response:
         weather = sky_service.read_text(echo["metar_text"], when)
     except PlanError as exc:
         errors = [FieldError(f"metar_{e.field}", e.message) for e in exc.errors]
-        return _page(request, "wind_parse.html", parse_page_data(), echo, errors)
+        return render_wind_page(request, "wind_parse.html", parse_page_data(), echo, errors)
     data = {**parse_page_data(), "sky": weather.model_dump(mode="json")}
     units = _units(request, form, settings)
-    return _kept(_page(request, "wind_parse.html", data, echo, units=units), form, units)
+    return _kept(render_wind_page(request, "wind_parse.html", data, echo, units=units), form, units)
 
 
 # -- the launch window ---------------------------------------------------------------------
@@ -388,7 +386,7 @@ async def metar_form(request: Request, settings: SettingsDep) -> Response:
 
 @router.get("/window", response_class=Response)
 def window_page(request: Request) -> Response:
-    return _page(request, "wind_window.html", {"window": None}, {"source": "forecast"})
+    return render_wind_page(request, "wind_window.html", {"window": None}, {"source": "forecast"})
 
 
 def _plan_from(form: FormData) -> Plan:
@@ -401,8 +399,7 @@ def _plan_from(form: FormData) -> Plan:
 
 @router.post("/window", response_class=Response)
 async def window_form(request: Request, settings: SettingsDep, runner: RunnerDep) -> Response:
-    form = await request.form()
-    check_page_write(request, form, login=False)
+    form = await page_form(request, login=False)
     echo = {k: _text(form, k) for k in ("plan", "source", "date", "hours", "models", "ensemble")}
     try:
         plan = profiled(request, _plan_from(form))
@@ -425,13 +422,15 @@ async def window_form(request: Request, settings: SettingsDep, runner: RunnerDep
         results = await assess_hours(runner, plan, hours, motor_lookup(request, plan), skies)
         answer = window_service.combine(plan, results)
     except PlanError as exc:
-        return _page(request, "wind_window.html", {"window": None}, echo, exc.errors)
+        return render_wind_page(request, "wind_window.html", {"window": None}, echo, exc.errors)
     except ServiceUnavailable as exc:
         error = FieldError("service", str(exc))
-        return _page(request, "wind_window.html", {"window": None}, echo, [error])
+        return render_wind_page(request, "wind_window.html", {"window": None}, echo, [error])
     units = _units(request, form, settings)
     data = window_page_data(answer, plan, units)
-    return _kept(_page(request, "wind_window.html", data, echo, units=units), form, units)
+    return _kept(
+        render_wind_page(request, "wind_window.html", data, echo, units=units), form, units
+    )
 
 
 def _hours_from(text: str) -> list[tuple[datetime, Wind]]:
