@@ -12,13 +12,12 @@ from typing import Any
 import pytest
 
 from app.examples import example_plan
-from tests.launchday.test_screens import (  # noqa: F401 (fixtures, found by name)
+from tests.browser.test_screens import (  # noqa: F401 (fixtures, found by name)
     PLOT_TIMEOUT_MS,
     Site,
     _login,
     _submit,
     _window_hours,
-    browser,
     site,
 )
 
