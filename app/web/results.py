@@ -24,7 +24,7 @@ from app.services import assess as assess_service
 from app.services import convert
 from app.services.ballistic import MotorLookup
 from app.units import ALTITUDE_TO_M, FT, SPEED_TO_MS, SQ_INCH
-from app.web import forms
+from app.web import datetimes, forms
 from app.web.flight_inputs import whole_flight_rows
 from app.web.unitsys import Units
 
@@ -377,15 +377,29 @@ def _chute_words(plan: Plan, which: str, u: Units) -> str:
     return f"{u.speed(chute.sea_level_descent_rate_ms)} at sea level"
 
 
+def _coordinates(lat: float, lon: float) -> str:
+    """A site's latitude and longitude with their hemispheres ("51.45500° N, 2.58000° W")."""
+    return f"{abs(lat):.5f}° {'S' if lat < 0 else 'N'}, {abs(lon):.5f}° {'W' if lon < 0 else 'E'}"
+
+
 def input_rows(plan: Plan, u: Units | None = None) -> list[tuple[str, str]]:
     """The plan's inputs in the page's units (US without ``u``)."""
     u = u or Units("us")
     s, r, f, a, sim = plan.site, plan.rocket, plan.flight, plan.atmosphere, plan.simulation
-    where = f"{s.lat:.5f} N, {s.lon:.5f} E" if s.has_coordinates else "no coordinates"
+    where = _coordinates(s.lat, s.lon) if s.lat is not None and s.lon is not None else None
     fin = f"{r.fin_area_m2 / SQ_INCH:,.3g} sq in" if u.us else f"{r.fin_area_m2 * 1e4:,.3g} cm²"
     rows = [
-        ("Site", f"{s.name} ({where}), elevation {u.height(s.elevation_m)} AMSL"),
-        ("Nearest dwelling", u.distance(s.distance_to_nearest_dwelling_m)),
+        (
+            "Site",
+            f"{s.name} ({where or 'no coordinates'}), elevation {u.height(s.elevation_m)} AMSL",
+        ),
+        (
+            "Nearest dwelling",
+            u.distance(s.distance_to_nearest_dwelling_m)
+            if s.distance_to_nearest_dwelling_m is not None
+            else "not given"
+            + (": measured from the site's mapped dwellings" if plan.features else ""),
+        ),
         ("Rocket", f"{r.name or 'unnamed'}: {u.mass(r.dry_mass_kg)} without propellant"),
         (
             "Body",
@@ -410,13 +424,15 @@ def input_rows(plan: Plan, u: Units | None = None) -> list[tuple[str, str]]:
                 if f.launch_angle_deg is not None
                 else "not given (vertical assumed)"
             )
-            + f", toward {f.launch_azimuth_deg:g} deg",
+            + f", toward {f.launch_azimuth_deg:03.0f}° true",
         ),
-        ("Launch time", f.launch_time.isoformat() if f.launch_time else "not given"),
+        ("Launch time", f"{datetimes.shown(f.launch_time)} UTC" if f.launch_time else "not given"),
         (
             "Atmosphere",
-            f"rho0 {a.rho0_kgm3:g} kg/m³, T0 {a.t0_k:g} K, lapse {a.lapse_k_per_m * 1000:g} K/km, "
-            f"R {a.r_j_per_kgk:g}, g {a.g_ms2:g} (SI, as the model uses them)",
+            f"sea-level density {a.rho0_kgm3:g} kg/m³, sea-level temperature {a.t0_k:g} K "
+            f"({a.t0_k - 273.15:.1f} °C), lapse rate {a.lapse_k_per_m * 1000:g} K/km, "
+            f"gas constant {a.r_j_per_kgk:g} J/(kg·K), gravity {a.g_ms2:g} m/s² "
+            f"(SI, as the model uses them)",
         ),
         (
             "Simulation",

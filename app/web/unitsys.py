@@ -73,17 +73,69 @@ def switch(system: str, request: Request) -> Response:
 # -- a service's sentence on a page ------------------------------------------------------
 
 
+# A warning's leading model name ("drift: ...") as the page's heading word for it, and
+# what the model is (the heading's title).
+SOURCES = {
+    "drift": ("Descent drift", "from the descent drift under the chutes"),
+    "ballistic": ("Ballistic range", "from the ballistic ranges of a failed flight"),
+    "sky": ("Sky", "from the weather and the waiver's sky rules"),
+}
+_SOURCE = re.compile(r"^(" + "|".join(SOURCES) + r"): (?=\S)")
+# A citation of the project's manual ("docs/model.md section 4"), with what joins it to
+# the sentence: alone in brackets, first or last in brackets, or a bare clause.
+_DOC = r"docs/[\w-]+\.md(?: sections? \d+(?:(?:, | and |-)\d+)*)?"
+_CITATION = re.compile(rf"\s*\(({_DOC})\)|\(({_DOC});\s*|;\s*({_DOC})(?=\))|[,;]?\s*\b({_DOC})")
+
+
+# A METAR's visibility bound in metres ("more than 10,000 m"): a long distance (km, so that
+# a US page says mi, not 32,810 ft).
+_VISIBILITY_M = re.compile(r"(visibility (?:more|less) than )(\d[\d,]*) m\b")
+# A rule's comparison sign in words.
+_SIGNS = {" >= ": " at least ", " <= ": " at most "}
+
+
+def _plain(text: str) -> str:
+    """A rule's signs as words and a visibility in metres as km, before the units."""
+    for sign, word in _SIGNS.items():
+        text = text.replace(sign, word)
+    return _VISIBILITY_M.sub(
+        lambda m: f"{m.group(1)}{float(m.group(2).replace(',', '')) / 1000:g} km", text
+    )
+
+
+def _citations(text: str) -> tuple[str, list[str]]:
+    """``text`` without its citations of docs files, and the citations."""
+    cited: list[str] = []
+
+    def cut(match: re.Match[str]) -> str:
+        cited.append(next(g for g in match.groups() if g))
+        return "(" if match.group(0).startswith("(") and match.group(2) else ""
+
+    return _CITATION.sub(cut, text), cited
+
+
 def words(units: Units, message: object) -> Markup:
     """A service's message as a page shows it: plan paths as the form's labels, every
     "number unit" in ``units``, a safety code's id replaced by its rule's words (the id
-    kept in a title attribute). The API keeps the message as it is."""
+    kept in a title attribute), a leading model name ("drift: ") as a heading word
+    ("Descent drift:"), a citation of the manual ("docs/model.md section 4") out of the
+    sentence into a "why" mark's title. The API keeps the message as it is."""
     text = forms.in_form_words(str(message or ""))
     rule_id, text = split_rule_id(text)
-    text = key_words(text)
-    body = escape(units.text(text))
+    source = _SOURCE.match(text)
+    if source:
+        text = text[source.end() :]
+    text, cited = _citations(_plain(key_words(text)))
+    body = str(escape(units.text(text)))
+    if cited:
+        why = escape("Explained in the manual: " + "; ".join(dict.fromkeys(cited)))
+        body += f' <small class="why" title="{why}">why?</small>'
+    if source:
+        heading, what = SOURCES[source.group(1)]
+        body = f'<strong class="source" title="{escape(what)}">{heading}:</strong> {body}'
     if rule_id is None:
         return Markup(body)
-    head, sep, rest = str(body).partition(": ")
+    head, sep, rest = body.partition(": ")
     return Markup(f'<span class="rule" title="{escape(rule_id)}">{head}</span>{sep}{rest}')
 
 
@@ -100,7 +152,7 @@ def code_number(units: Units, value: object, unit: str) -> str:
 
 def rule_words(units: Units, rule_id: str, rule: str) -> Markup:
     """A safety code's rule in words (its id in the title attribute)."""
-    text = escape(units.text(rule[:1].upper() + rule[1:]))
+    text = escape(units.text(_plain(rule[:1].upper() + rule[1:])))
     return Markup(f'<span class="rule" title="{escape(rule_id)}">{text}</span>')
 
 
@@ -121,8 +173,8 @@ PAGE_FIELDS = {
     "launch_time": "Launch time (UTC)",
     "lat": "Latitude",
     "lon": "Longitude",
-    "east_m": "East (m)",
-    "north_m": "North (m)",
+    "east_m": "East of the pad (m)",
+    "north_m": "North of the pad (m)",
     "source": "Source",
     "landing_note": "Note",
     "hours": "Hours",

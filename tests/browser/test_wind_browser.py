@@ -36,7 +36,10 @@ def test_upload_a_bulletin_and_see_the_profile(server: str, desktop: RecordedPag
     assert rows.count() == 7
     assert rows.first.locator("td").nth(2).inner_text() == "199"
     assert "199 kt or more" in page.locator("#wind-notes").inner_text()
-    assert "2026-06-12T14:00:00Z" in page.locator("#wind-validity").inner_text()
+    validity = page.locator("#wind-validity").inner_text()
+    assert validity == "2026-06-12 14:00 UTC to 2026-06-12 21:00 UTC", validity
+    times = page.locator("#wind-validity time")
+    assert times.first.get_attribute("datetime") == "2026-06-12T14:00:00Z"
     wind = json.loads(page.locator("#wind-json").input_value())
     assert wind["station"] == "DEN" and len(wind["levels"]) == 7
     desktop.screenshot("wind-1366x768.png")

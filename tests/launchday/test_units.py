@@ -87,7 +87,7 @@ def test_the_switch_changes_every_length_on_the_results_page(app_client: TestCli
         rows = re.findall(r"<tr>.*?</tr>", block, re.S)
         out = []
         for row in rows:
-            nums = re.findall(r'<td class="num">(-?[\d,]+\.?\d*)</td>', row)
+            nums = re.findall(r'<td class="num">(-?[\d,]+\.?\d*)(?: [NSEW])?</td>', row)
             if len(nums) >= first + count:
                 out.append([float(n.replace(",", "")) for n in nums[first : first + count]])
         return out

@@ -164,7 +164,9 @@ def test_the_numbers_are_converted_one_by_one(
     apogee = plan["flight"]["apogee_m_agl"]
     assert f"Apogee {u.height(apogee)} AGL" in page
     assert f"{u.mass(plan['rocket']['dry_mass_kg'])}" in page
-    assert f"{u.height(420.0)} E, {u.height(-310.0)} N" in page  # the landing
+    # The landing, 310 m south of the pad: its size and way, never "-1,017 ft N".
+    assert f"{u.height(420.0)} E, {u.height(310.0)} S" in page
+    assert f"{u.height(-310.0)} N" not in page
     pack = _shown(app_client.get(f"/assessments/{aid}/datapack").text)
     mean = answer["drift"]["mean_landing"]["range_m"]
     assert f"Mean landing range {u.distance(mean)}" in pack
@@ -203,6 +205,17 @@ def test_the_results_page_words_and_rule_ids(app_client: TestClient) -> None:
         assert not INTERNAL_KEY.findall(text), INTERNAL_KEY.findall(text)
         for message in answer["warnings"]:
             assert html.unescape(str(unitsys.words(Units(system), message))) in html.unescape(page)
+        # The warnings read as the RSO's words: a heading word for the model that made them
+        # ("Descent drift:", not "drift:"), no citation of a docs file in the sentence
+        # (it is in the "why?" mark's title).
+        assert any(m.startswith("drift: ") for m in answer["warnings"])
+        block = page.split('<div class="warnings"', 1)[1].split("</div>", 1)[0]
+        warnings = html.unescape(re.sub(r"\s+", " ", re.sub(r"<[^>]+>", " ", block)))
+        assert "Descent drift: " in warnings and "Ballistic range: " in warnings
+        assert "drift: " not in warnings.replace("Descent drift: ", "")
+        assert "ballistic: " not in warnings.lower().replace("ballistic range: ", "")
+        assert "docs/" not in text, text[text.find("docs/") - 200 :][:400]
+        assert 'title="Explained in the manual: docs/model.md section 4">why?</small>' in page
 
 
 # -- the data pack PDF in both systems ---------------------------------------------------

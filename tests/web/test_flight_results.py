@@ -77,7 +77,8 @@ def test_the_flight_table_speaks_the_pages_units(answer_and_pages: dict[str, Any
     assert f"{mean / FT:,.0f} ft ± {sd / FT:,.0f} ft (1σ)" in us
     assert f"{flight['rail_exit_speed_ms'] / FT:,.1f} ft/s" in us
     east = flight["nominal_apogee_point"]["east_m"]
-    assert f"{east / FT:,.0f} ft" in us and east < 0  # upwind of a west wind
+    # Upwind of a west wind: its size and way ("946 ft W"), never a signed "-946 ft".
+    assert f"{-east / FT:,.0f} ft W" in us and east < 0 and f"{east / FT:,.0f} ft" not in us
     assert f"{flight['time_to_apogee_s']:,.1f} s" in us
     assert f"Mach {flight['max_mach']:,.2f}" in us
     assert f"{flight['weathercock_deg']:,.1f}°" in us

@@ -32,7 +32,10 @@ def test_paste_f214_shows_the_table_source_and_validity(client: TestClient) -> N
     rows = re.findall(r"<tr>\s*<td class=\"num\">([\d,]+)</td>", page.text)
     assert rows == ["24,000", "18,000", "10,000", "5,000", "2,000", "1,000"]
     assert "F214 text, 6 levels, valid 09-15 UTC 2026-06-13" in page.text
-    assert "2026-06-13T09:00:00Z to 2026-06-13T15:00:00Z" in page.text
+    assert (
+        '<time datetime="2026-06-13T09:00:00Z">2026-06-13 09:00 UTC</time> to '
+        '<time datetime="2026-06-13T15:00:00Z">2026-06-13 15:00 UTC</time>'
+    ) in page.text
     assert "VRB" in page.text and "direction 220 deg taken from the level at 1000 ft" in page.text
 
 
