@@ -185,7 +185,11 @@ PAGE_FIELDS = {
     "metar_time": "Time",
     "body": "The request",
     "signature": "Signature",
+    "service": "The forecast service",
 }
+# An exception's class name before its words ("(ConnectError: the laptop may be
+# offline)"): not the RSO's.
+_EXCEPTION = re.compile(r"\b[A-Z][A-Za-z]*(?:Error|Exception|Timeout): ")
 _ROW = re.compile(r"^(?:wind\.)?levels\.(\d+)\.([a-z_]+)$")
 
 
@@ -194,6 +198,9 @@ def field_words(field: str) -> str:
     label, a wind level counted from 1 ("Wind row 3, speed"), else the path in words."""
     if field in PAGE_FIELDS:
         return PAGE_FIELDS[field]
+    if field.startswith("plan."):  # a pasted plan's own field (the window's, the season's)
+        inner = field_words(field.removeprefix("plan."))
+        return f"The plan's {inner[:1].lower()}{inner[1:]}"
     row = _ROW.match(field)
     if row:
         return f"Wind row {int(row.group(1)) + 1}, {row.group(2).replace('_', ' ')}"
@@ -208,4 +215,7 @@ def error_line(units: Units, field: str, message: str) -> Markup:
     """One line of a page's error list: the field in words, the message in the form's
     words and units (no validator phrase, no plan path)."""
     text = units.text(forms.page_message(None, message))
+    if text == "required":  # a validator's bare word
+        text = "missing from the pasted plan" if field.startswith("plan.") else "missing"
+    text = _EXCEPTION.sub("", text)
     return Markup(f"<strong>{escape(field_words(field))}</strong>: {escape(text)}")

@@ -23,7 +23,9 @@ WIND = Path(__file__).resolve().parents[1] / "fixtures" / "wind"
 
 
 def _text(fragment: str) -> str:
-    return html.unescape(re.sub(r"\s+", " ", re.sub(r"<[^>]+>", " ", fragment))).strip()
+    """What a person reads: tags gone (inline ones joined without a space), spaces folded."""
+    inline = re.sub(r"</?(strong|span|small|time|em|a)\b[^>]*>", "", fragment)
+    return html.unescape(re.sub(r"\s+", " ", re.sub(r"<[^>]+>", " ", inline))).strip()
 
 
 # -- a service's warning on a page ---------------------------------------------------------
@@ -167,3 +169,23 @@ def test_the_wind_page_writes_its_times(app_client: TestClient) -> None:
         )
     )
     assert wind["valid_from"] == "2026-06-13T09:00:00Z"  # the block keeps the API's form
+
+
+# -- errors on the window page -------------------------------------------------------------
+
+
+def test_a_pasted_plans_missing_block_and_an_offline_service_in_words(
+    app_client: TestClient,
+) -> None:
+    line = unitsys.error_line(US, "plan.rocket", "Field required")
+    assert _text(line) == "The plan's rocket: missing from the pasted plan"
+    assert _text(unitsys.error_line(US, "name", "Field required")) == "Name: missing"
+    offline = "the service cannot be reached (ConnectError: the laptop may be offline)"
+    assert _text(unitsys.error_line(US, "service", offline)) == (
+        "The forecast service: the service cannot be reached (the laptop may be offline)"
+    )
+    page = app_client.post("/window", data={"plan": "{}", "source": "hours", "hours": "x"})
+    assert page.status_code == 422
+    summary = _text(page.text.split('class="error-summary"', 1)[1].split("</div>", 1)[0])
+    assert "The plan's rocket: missing from the pasted plan" in summary, summary
+    assert "Plan rocket" not in summary and ": required" not in summary
