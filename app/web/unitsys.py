@@ -90,12 +90,16 @@ _CITATION = re.compile(rf"\s*\(({_DOC})\)|\(({_DOC});\s*|;\s*({_DOC})(?=\))|[,;]
 # A METAR's visibility bound in metres ("more than 10,000 m"): a long distance (km, so that
 # a US page says mi, not 32,810 ft).
 _VISIBILITY_M = re.compile(r"(visibility (?:more|less) than )(\d[\d,]*) m\b")
-# A rule's comparison sign in words.
-_SIGNS = {" >= ": " at least ", " <= ": " at most "}
+# A rule's comparison sign and a sum in words.
+_SIGNS = {
+    " >= ": " at least ",
+    " <= ": " at most ",
+    "site + apogee": "the site's elevation plus apogee",
+}
 
 
 def _plain(text: str) -> str:
-    """A rule's signs as words and a visibility in metres as km, before the units."""
+    """A rule's signs and a sum as words, a visibility in metres as km, before the units."""
     for sign, word in _SIGNS.items():
         text = text.replace(sign, word)
     return _VISIBILITY_M.sub(

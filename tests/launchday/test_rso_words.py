@@ -37,8 +37,9 @@ def _text(fragment: str) -> str:
         (
             "drift: 3 of 5 members end below site + apogee (7,000 ft AMSL): above their top "
             "each uses the extension as the control profile does (docs/model.md section 4)",
-            "Descent drift: 3 of 5 members end below site + apogee (7,000 ft AMSL): above "
-            "their top each uses the extension as the control profile does why?",
+            "Descent drift: 3 of 5 members end below the site's elevation plus apogee "
+            "(7,000 ft AMSL): above their top each uses the extension as the control profile "
+            "does why?",
             "docs/model.md section 4",
         ),
         (
@@ -79,6 +80,9 @@ def test_a_metar_visibility_bound_is_a_long_distance_and_signs_are_words() -> No
     assert _text(unitsys.words(METRIC, "visibility less than 800 m (M prefix)")) == (
         "visibility less than 0.8 km (M prefix)"
     )
+    assert _text(unitsys.words(US, "drift: site + apogee is 7,544 m AMSL")) == (
+        "Descent drift: the site's elevation plus apogee is 24,750 ft AMSL"
+    )
     rule = unitsys.rule_words(US, "NAR_HPR_SITE", "smallest site dimension >= 1,500 ft")
     assert _text(rule) == "Smallest site dimension at least 1,500 ft"
 
@@ -116,6 +120,13 @@ def test_the_results_page_writes_offsets_hemispheres_and_times(app_client: TestC
     north = US.height_number(-ellipse["center_north_m"])
     assert f'<td class="num">{east} W</td><td class="num">{north} S</td>' in table
     assert "centre E/W (ft)" in table and not re.search(r'<td class="num">-', table)
+    # The findings: the severity and the landing share in words.
+    findings = _text(page.split('<ol class="findings">', 1)[1].split("</ol>", 1)[0])
+    assert "RSO judgement" in findings and "landing share" not in findings
+    assert "0 % of the simulated landings on or near it" in findings
+    # The ballistic method in words, not the plan's "paper".
+    assert answer["ballistic"]["method"] == "paper"
+    assert "Method the 2004 paper's range formula (no trajectory flown)" in _text(page)
     # The plots' words give the page's units, not km on a US page.
     assert "in km east and north" not in page and "in mi east and north" in page
 
