@@ -95,6 +95,10 @@ _SIGNS = {
     " >= ": " at least ",
     " <= ": " at most ",
     "site + apogee": "the site's elevation plus apogee",
+    "max surface wind not computed": (
+        "the largest surface wind for the nearest dwelling (the one that weathercocks the "
+        "rocket to the largest launch angle) is not computed"
+    ),
 }
 
 

@@ -55,7 +55,8 @@ def _text(fragment: str) -> str:
         ),
         (
             "ballistic: max_surface_wind_ms not computed",
-            "Ballistic range: max surface wind not computed",
+            "Ballistic range: the largest surface wind for the nearest dwelling (the one that "
+            "weathercocks the rocket to the largest launch angle) is not computed",
             None,
         ),
         ("no wind profile: no drift was run", "no wind profile: no drift was run", None),
