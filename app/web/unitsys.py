@@ -102,10 +102,16 @@ _SIGNS = {
 }
 
 
+# A length of four digits or more without its thousands separators ("39000 ft").
+_BARE_THOUSANDS = re.compile(r"(?<![\d.,])(\d{4,})(?= (?:ft|m)\b)")
+
+
 def _plain(text: str) -> str:
-    """A rule's signs and a sum as words, a visibility in metres as km, before the units."""
+    """A rule's signs and a sum as words, a visibility in metres as km, a length's
+    thousands separated ("39,000 ft"), before the units."""
     for sign, word in _SIGNS.items():
         text = text.replace(sign, word)
+    text = _BARE_THOUSANDS.sub(lambda m: f"{int(m.group(1)):,}", text)
     return _VISIBILITY_M.sub(
         lambda m: f"{m.group(1)}{float(m.group(2).replace(',', '')) / 1000:g} km", text
     )

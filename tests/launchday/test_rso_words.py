@@ -84,6 +84,11 @@ def test_a_metar_visibility_bound_is_a_long_distance_and_signs_are_words() -> No
     assert _text(unitsys.words(US, "drift: site + apogee is 7,544 m AMSL")) == (
         "Descent drift: the site's elevation plus apogee is 24,750 ft AMSL"
     )
+    # A wind reader's note: its heights with thousands separators; a code stays as it is.
+    note = "39000 ft: 7799 means 199 kt or more; 2000 ft: from the level at 1000 ft in 2026"
+    assert _text(unitsys.words(US, note)) == (
+        "39,000 ft: 7799 means 199 kt or more; 2,000 ft: from the level at 1,000 ft in 2026"
+    )
     rule = unitsys.rule_words(US, "NAR_HPR_SITE", "smallest site dimension >= 1,500 ft")
     assert _text(rule) == "Smallest site dimension at least 1,500 ft"
 
