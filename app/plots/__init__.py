@@ -17,6 +17,7 @@ from __future__ import annotations
 # imported from its module (app.plots.base, .zones, .marks, ...).
 from app.plots.base import (
     CONFIG,
+    LEGEND_BELOW,
     METRES,
     METRIC,
     FeatureLocal,
@@ -42,6 +43,7 @@ from app.plots.zones import feature_traces_local, zones_figure
 
 __all__ = [
     "CONFIG",
+    "LEGEND_BELOW",
     "METRES",
     "METRIC",
     "FeatureLocal",

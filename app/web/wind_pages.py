@@ -13,6 +13,7 @@ from datetime import date as Date
 from datetime import datetime
 from typing import Any
 
+import numpy as np
 from fastapi import APIRouter, Request
 from fastapi.responses import Response
 from starlette.concurrency import run_in_threadpool
@@ -114,10 +115,11 @@ def window_figures(
             "title": {"text": "Surface wind and status per hour (UTC)"},
             "xaxis": {"title": {"text": "hour (UTC)"}, "type": "category"},
             "yaxis": {"title": {"text": f"surface wind ({word})"}, "rangemode": "tozero"},
-            "legend": {"orientation": "h"},
-            "margin": {"t": 50, "r": 20, "b": 50, "l": 60},
+            # under the axis title (it sat on "hour (UTC)" on a phone)
+            "legend": dict(plots.LEGEND_BELOW),
+            "margin": {"t": 50, "r": 20, "b": LEGEND_MARGIN_PX, "l": 60},
         },
-        "config": {"displaylogo": False, "responsive": True},
+        "config": dict(plots.CONFIG),
     }
     traces: list[dict[str, Any]] = []  # the day's own traces; the features go under them
     for hour in answer.hours:
@@ -146,7 +148,10 @@ def window_figures(
             "y": [
                 round(h.mean_landing.north_m / scale.far_si, 4) for h in landed if h.mean_landing
             ],
-            "text": [f"{h.time:%H}" for h in landed],
+            "text": hour_labels(
+                [(h.mean_landing.east_m, h.mean_landing.north_m) for h in landed if h.mean_landing],
+                [f"{h.time:%H}" for h in landed],
+            ),
             "textposition": "top center",
             "marker": {"color": [STATUS_COLOURS[h.status] for h in landed], "size": 9},
             "line": {"color": "#555", "width": 1},
@@ -178,13 +183,38 @@ def window_figures(
                 "zeroline": True,
                 "range": y_range,
             },
-            "legend": {"orientation": "h"},
-            "margin": {"t": 50, "r": 20, "b": 50, "l": 60},
+            "legend": dict(plots.LEGEND_BELOW),
+            "margin": {"t": 50, "r": 20, "b": LEGEND_MARGIN_PX + 40, "l": 60},
             "annotations": plots.site_marks(features, scale),  # nearest features, north
         },
-        "config": {"displaylogo": False, "responsive": True},
+        "config": dict(plots.CONFIG),
     }
     return {"timeline": timeline, "window_zones": zones}
+
+
+LEGEND_MARGIN_PX = 110  # the tick labels, the axis title and one or two legend rows
+
+
+def hour_labels(points_m: list[tuple[float, float]], hours: list[str]) -> list[str]:
+    """The hour labels of the day's mean landing points, each point's hours said once: the
+    hours whose points lie within 1 % of the day's spread of an earlier point are written
+    with it ("10, 11, 12") and their own label left empty, so a calm day's points do not
+    stack their labels on one spot."""
+    if not points_m:
+        return []
+    xy = np.asarray(points_m, dtype=float)
+    spread = float(np.ptp(xy, axis=0).max()) if len(xy) > 1 else 0.0
+    near = max(spread * 0.01, 1.0)  # metres
+    labels = [""] * len(hours)
+    owner: list[int] = []
+    for i, point in enumerate(xy):
+        first = next((j for j in owner if np.hypot(*(point - xy[j])) <= near), None)
+        if first is None:
+            owner.append(i)
+            labels[i] = hours[i]
+        else:
+            labels[first] += f", {hours[i]}"
+    return labels
 
 
 TRACK_COLOURS = ("#1f77b4", "#9467bd", "#e377c2", "#17becf", "#bcbd22", "#8c564b", "#7f7f7f")
