@@ -361,21 +361,26 @@ class _Quantity:
 # -- times -------------------------------------------------------------------------------
 
 
-def utc_minutes(value: Any, missing: str = "") -> str:
-    """A stored time as the pages and the data pack write it: ``2026-12-16 02:58 UTC``
-    (to the minute, in UTC); ``missing`` for none, a text that is not a time as it is."""
-    if value is None or value == "":
-        return missing
+def utc_moment(value: Any) -> datetime | None:
+    """A stored or typed time (a datetime or ISO 8601 text, ``Z`` allowed) in UTC; None for
+    a text that is not a time. A naive time is taken as UTC."""
     if isinstance(value, datetime):
         moment = value
     else:
         try:
             moment = datetime.fromisoformat(str(value).strip().replace("Z", "+00:00"))
         except ValueError:
-            return str(value)
-    if moment.tzinfo is not None:
-        moment = moment.astimezone(UTC)
-    return f"{moment:%Y-%m-%d %H:%M} UTC"
+            return None
+    return moment.astimezone(UTC) if moment.tzinfo is not None else moment
+
+
+def utc_minutes(value: Any, missing: str = "") -> str:
+    """A stored time as the pages and the data pack write it: ``2026-12-16 02:58 UTC``
+    (to the minute, in UTC); ``missing`` for none, a text that is not a time as it is."""
+    if value is None or value == "":
+        return missing
+    moment = utc_moment(value)
+    return str(value) if moment is None else f"{moment:%Y-%m-%d %H:%M} UTC"
 
 
 # -- rule ids in words -------------------------------------------------------------------

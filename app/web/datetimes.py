@@ -17,6 +17,7 @@ import re
 from datetime import UTC, date, datetime
 
 from app.errors import PlanError
+from app.quantities import utc_moment
 
 FORMAT = "YYYY-MM-DD HH:MM"
 EXAMPLE = "2026-06-13 11:00"
@@ -66,13 +67,5 @@ def shown(value: object) -> str:
     that is not a time is shown as it is (so a wrong entry stays for the user to fix)."""
     if value is None or value == "":
         return ""
-    if isinstance(value, datetime):
-        moment = value
-    else:
-        try:
-            moment = datetime.fromisoformat(str(value).strip().replace("Z", "+00:00"))
-        except ValueError:
-            return str(value)
-    if moment.tzinfo is not None:
-        moment = moment.astimezone(UTC)
-    return moment.strftime("%Y-%m-%d %H:%M")
+    moment = utc_moment(value)
+    return str(value) if moment is None else moment.strftime("%Y-%m-%d %H:%M")
