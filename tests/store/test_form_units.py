@@ -82,7 +82,7 @@ def test_the_landing_form_reads_east_and_north_in_the_page_unit(
     page = f"/plans/{plan_id}"
     form_html = app_client.get(page).text.split('id="landing-form"', 1)[1].split("</form>")[0]
     assert 'name="length_unit" value="ft"' in form_html  # a US page by default
-    assert 'East <span class="unit">(ft)</span>' in form_html
+    assert 'East of the pad <span class="unit">(ft; west is negative)</span>' in form_html
 
     # 100 ft east, 50 ft south on the US page is the same landing as the metre post.
     typed = {"east": "100", "north": "-50", "length_unit": "ft", "source": "observed"}
