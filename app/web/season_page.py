@@ -1,7 +1,7 @@
 """The season pages: GET /season (start a run), GET /season/{id} (its progress bar, then
 the month x hour heat map and the monthly landing clouds on the site's features).
 
-The job page polls GET /api/v1/jobs/{id} (static/season.js) and reloads itself when the
+The job page polls GET /api/v1/jobs/{id} (static/job_progress.js) and reloads itself when the
 job ends; a reload at any time shows the job's state from SQLite.
 """
 

@@ -4,7 +4,7 @@
 - ``GET /tiles/prepare?assessment=ID`` (or ``?plan=ID``, ``?bounds=W,S,E,N``): the page
   that says what will be fetched (area, zooms, count, source, time at the polite rate);
   ``POST /tiles/prepare`` starts it and opens ``GET /tiles/jobs/{id}``, the job's page with
-  its progress bar (static/tiles_job.js polls the job), and its cancel button.
+  its progress bar (static/job_progress.js polls the job), and its cancel button.
 """
 
 from __future__ import annotations

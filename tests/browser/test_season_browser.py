@@ -27,7 +27,7 @@ def test_a_season_run_from_the_page(server: str, desktop: RecordedPage, tmp_path
     assert page.locator("#season-progress").count() == 1
     page.reload()  # the job is in SQLite: the page comes back with it
     assert page.locator("#season-job").get_attribute("data-job-id")
-    # season.js reloads the page when the job ends; the plots are then drawn
+    # job_progress.js reloads the page when the job ends; the plots are then drawn
     page.wait_for_selector("#plot-season-heat[data-rendered=true]", timeout=240_000)
     page.wait_for_selector("#plot-season-landings[data-rendered=true]", timeout=30_000)
     assert page.locator("#plot-season-heat-local").count() == 1
